@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.22)
+project(granshear VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF) # -std=c++20: no FMA contraction, so results are reproducible
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(GRANSHEAR_NATIVE "Compile for this machine's CPU (-march=native)" ON)
+option(GRANSHEAR_TESTS "Build the tests" ON)
+option(GRANSHEAR_BENCH "Build the benchmarks" ON)
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+add_compile_options(-Wall -Wextra)
+if(GRANSHEAR_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+find_package(OpenMP REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(Boost REQUIRED)
+find_package(SUNDIALS REQUIRED)
+
+# The directory where the plotting scripts live (used by the CLI to find analysis/*.py).
+set(GRANSHEAR_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_subdirectory(src)
+
+if(GRANSHEAR_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+
+if(GRANSHEAR_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Installs what granshear needs to build, test and draw figures, from Debian's packages.
+# Idempotent: packages already present are not reinstalled; apt-get runs only if one is missing.
+set -euo pipefail
+packages=(
+  build-essential cmake ninja-build git pkg-config
+  libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
+  libeigen3-dev libboost-dev libboost-math-dev libsundials-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  python3 python3-numpy python3-matplotlib
+  clang clang-format
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}" >&2
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

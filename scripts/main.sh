@@ -1,0 +1,6 @@
+#!/usr/bin/env bash
+# Quick-start command 1: install, build and run the main job on the paper's configuration.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/build.sh release
+./build/release/src/granshear dem configs/paper.toml --out out/paper-dem "$@"

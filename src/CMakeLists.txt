@@ -1,0 +1,23 @@
+# Each physics/library module is a directory with its own CMakeLists.txt defining a
+# static library granshear_<module>. The order matters only for dependencies: core first.
+set(GRANSHEAR_MODULES core dem kinetic steady hydro fields collide analysis)
+foreach(m ${GRANSHEAR_MODULES})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${m}/CMakeLists.txt)
+    add_subdirectory(${m})
+  endif()
+endforeach()
+
+# The one binary: every cli/*.cpp is compiled into it. A subcommand registers itself
+# (cli/registry.hpp), so adding a command means adding one file.
+file(GLOB GRANSHEAR_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(granshear ${GRANSHEAR_CLI_SOURCES})
+target_include_directories(granshear PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+set(_libs)
+foreach(m ${GRANSHEAR_MODULES})
+  if(TARGET granshear_${m})
+    list(APPEND _libs granshear_${m})
+  endif()
+endforeach()
+target_link_libraries(granshear PRIVATE ${_libs} CLI11::CLI11 fmt::fmt OpenMP::OpenMP_CXX)
+target_compile_definitions(granshear PRIVATE GRANSHEAR_SOURCE_DIR="${GRANSHEAR_SOURCE_DIR}"
+                                             GRANSHEAR_VERSION="${PROJECT_VERSION}")

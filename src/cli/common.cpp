@@ -1,0 +1,60 @@
+#include "cli/common.hpp"
+
+#include "core/io.hpp"
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+namespace gs::cli {
+
+namespace fs = std::filesystem;
+
+fs::path source_dir() {
+    if (const char* env = std::getenv("GRANSHEAR_SOURCE_DIR")) return env;
+    return GRANSHEAR_SOURCE_DIR;
+}
+
+core::Config load_config(const std::string& path, const std::vector<std::string>& sets,
+                         const std::string& default_path) {
+    std::string p = path;
+    if (p.empty()) {
+        p = default_path;
+        if (!fs::exists(p)) p = (source_dir() / default_path).string();
+    }
+    auto cfg = core::Config::load(p);
+    for (const auto& s : sets) cfg.set_override(s);
+    return cfg;
+}
+
+void prepare_output_dir(const fs::path& dir, const std::string& config_text,
+                        const std::string& command, bool force) {
+    core::ensure_directory(dir);
+    const fs::path marker = dir / ".granshear-config";
+    const std::string stamp = command + " " + core::hash_hex(config_text);
+    if (fs::exists(marker) && !force) {
+        std::ifstream in(marker);
+        std::string old;
+        std::getline(in, old);
+        if (old != stamp)
+            throw InputError(fmt::format(
+                "{}: holds the output of another run ({}); choose another --out or pass --force",
+                dir.string(), old));
+    }
+    core::write_file_atomic(marker, stamp + "\n");
+    core::write_file_atomic(dir / "config.toml", config_text + "\n");
+}
+
+std::string find_python() {
+    if (const char* env = std::getenv("GRANSHEAR_PYTHON")) return env;
+    for (const char* cand : {"/usr/bin/python3", "python3"}) {
+        std::string cmd = fmt::format("{} -c 'import numpy, matplotlib' >/dev/null 2>&1", cand);
+        if (std::system(cmd.c_str()) == 0) return cand;
+    }
+    throw InputError("no python3 with numpy and matplotlib found (run scripts/install-deps.sh, "
+                     "or set GRANSHEAR_PYTHON)");
+}
+
+} // namespace gs::cli

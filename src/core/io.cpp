@@ -1,0 +1,195 @@
+#include "core/io.hpp"
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+namespace gs::core {
+
+namespace fs = std::filesystem;
+
+void write_file_atomic(const fs::path& path, std::string_view text) {
+    fs::path tmp = path;
+    tmp += ".tmp";
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        if (!out) throw InputError(fmt::format("{}: cannot write ({})", tmp.string(), std::strerror(errno)));
+        out.write(text.data(), static_cast<std::streamsize>(text.size()));
+        out.flush();
+        if (!out) throw InputError(fmt::format("{}: write failed", tmp.string()));
+    }
+    std::error_code ec;
+    fs::rename(tmp, path, ec);
+    if (ec) throw InputError(fmt::format("{}: cannot rename into place: {}", path.string(), ec.message()));
+}
+
+void write_json_atomic(const fs::path& path, const nlohmann::json& j) {
+    write_file_atomic(path, j.dump(2) + "\n");
+}
+
+void ensure_directory(const fs::path& dir) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir))
+        throw InputError(fmt::format("{}: cannot create output directory ({})", dir.string(),
+                                     ec ? ec.message() : "not a directory"));
+}
+
+std::string format_double(double v) {
+    char buf[32];
+    auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
+}
+
+CsvWriter::CsvWriter(const fs::path& path, const std::vector<std::string>& columns)
+    : path_(path), tmp_(path), ncols_(columns.size()) {
+    tmp_ += ".tmp";
+    f_ = std::fopen(tmp_.c_str(), "wb");
+    if (!f_) throw InputError(fmt::format("{}: cannot write ({})", tmp_.string(), std::strerror(errno)));
+    for (std::size_t i = 0; i < columns.size(); ++i)
+        std::fprintf(f_, "%s%s", i ? "," : "", columns[i].c_str());
+    std::fputc('\n', f_);
+}
+
+CsvWriter::CsvWriter(CsvWriter&& o) noexcept
+    : path_(std::move(o.path_)), tmp_(std::move(o.tmp_)), f_(o.f_), ncols_(o.ncols_) {
+    o.f_ = nullptr;
+}
+
+CsvWriter& CsvWriter::operator=(CsvWriter&& o) noexcept {
+    if (this != &o) {
+        if (f_) std::fclose(f_);
+        path_ = std::move(o.path_);
+        tmp_ = std::move(o.tmp_);
+        f_ = o.f_;
+        ncols_ = o.ncols_;
+        o.f_ = nullptr;
+    }
+    return *this;
+}
+
+CsvWriter::~CsvWriter() {
+    if (f_) std::fclose(f_);
+}
+
+void CsvWriter::row(const double* values, std::size_t n) {
+    char buf[40];
+    for (std::size_t i = 0; i < n; ++i) {
+        auto r = std::to_chars(buf, buf + sizeof buf, values[i]);
+        if (i) std::fputc(',', f_);
+        std::fwrite(buf, 1, static_cast<std::size_t>(r.ptr - buf), f_);
+    }
+    std::fputc('\n', f_);
+}
+
+void CsvWriter::commit() {
+    if (!f_) return;
+    std::fflush(f_);
+    // Copy the current content into place atomically, keep appending to the tmp file.
+    std::error_code ec;
+    fs::path staged = path_;
+    staged += ".staged";
+    fs::copy_file(tmp_, staged, fs::copy_options::overwrite_existing, ec);
+    if (ec) throw InputError(fmt::format("{}: cannot stage: {}", path_.string(), ec.message()));
+    fs::rename(staged, path_, ec);
+    if (ec) throw InputError(fmt::format("{}: cannot rename into place: {}", path_.string(), ec.message()));
+}
+
+void CsvWriter::close() {
+    if (!f_) return;
+    std::fclose(f_);
+    f_ = nullptr;
+    std::error_code ec;
+    fs::rename(tmp_, path_, ec);
+    if (ec) throw InputError(fmt::format("{}: cannot rename into place: {}", path_.string(), ec.message()));
+}
+
+std::size_t CsvTable::index(std::string_view name) const {
+    for (std::size_t i = 0; i < columns.size(); ++i)
+        if (columns[i] == name) return i;
+    throw InputError(fmt::format("{}: no column '{}'", source, name));
+}
+
+bool CsvTable::has(std::string_view name) const {
+    for (const auto& c : columns)
+        if (c == name) return true;
+    return false;
+}
+
+namespace {
+std::string_view trim(std::string_view s) {
+    while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+    return s;
+}
+} // namespace
+
+CsvTable parse_csv(std::string_view text, const std::string& source, std::size_t max_line) {
+    CsvTable t;
+    t.source = source;
+    std::size_t pos = 0, lineno = 0;
+    bool header = false;
+    while (pos < text.size()) {
+        auto nl = text.find('\n', pos);
+        std::string_view line = text.substr(pos, nl == text.npos ? text.npos : nl - pos);
+        pos = nl == text.npos ? text.size() : nl + 1;
+        ++lineno;
+        if (line.size() > max_line)
+            throw InputError(fmt::format("{}:{}: line longer than {} bytes", source, lineno, max_line));
+        line = trim(line);
+        if (line.empty() || line.front() == '#') continue;
+        std::vector<std::string_view> fields;
+        std::size_t s = 0;
+        while (true) {
+            auto c = line.find(',', s);
+            fields.push_back(trim(line.substr(s, c == line.npos ? line.npos : c - s)));
+            if (c == line.npos) break;
+            s = c + 1;
+        }
+        if (!header) {
+            for (auto f : fields) {
+                if (f.empty()) throw InputError(fmt::format("{}:{}: empty column name in header", source, lineno));
+                for (unsigned char ch : f)
+                    if (ch < 32 || ch > 126)
+                        throw InputError(fmt::format("{}:{}: header is not text", source, lineno));
+                t.columns.emplace_back(f);
+            }
+            t.data.resize(t.columns.size());
+            header = true;
+            continue;
+        }
+        if (fields.size() != t.columns.size())
+            throw InputError(fmt::format("{}:{}: {} fields, header has {}", source, lineno,
+                                         fields.size(), t.columns.size()));
+        for (std::size_t i = 0; i < fields.size(); ++i) {
+            double v = 0;
+            auto f = fields[i];
+            auto r = std::from_chars(f.data(), f.data() + f.size(), v);
+            if (f.empty() || r.ec != std::errc() || r.ptr != f.data() + f.size())
+                throw InputError(fmt::format("{}:{}: column '{}': '{}' is not a number", source,
+                                             lineno, t.columns[i], std::string(f.substr(0, 40))));
+            if (!std::isfinite(v))
+                throw InputError(fmt::format("{}:{}: column '{}': value is not finite", source,
+                                             lineno, t.columns[i]));
+            t.data[i].push_back(v);
+        }
+    }
+    if (!header) throw InputError(fmt::format("{}: empty CSV file (no header)", source));
+    if (t.rows() == 0) throw InputError(fmt::format("{}: CSV file has a header but no data rows", source));
+    return t;
+}
+
+CsvTable read_csv(const fs::path& path, std::size_t max_line) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(fmt::format("{}: cannot open CSV file", path.string()));
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return parse_csv(ss.str(), path.string(), max_line);
+}
+
+} // namespace gs::core

@@ -1,0 +1,21 @@
+# One directory per module; each adds its own GoogleTest executables via granshear_add_test.
+function(granshear_add_test name)
+  cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE GRANSHEAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             GRANSHEAR_BINARY="$<TARGET_FILE:granshear>")
+  add_dependencies(${name} granshear)
+  if(NOT T_LABEL)
+    set(T_LABEL unit)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${T_LABEL})
+endfunction()
+
+file(GLOB _dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(d ${_dirs})
+  if(IS_DIRECTORY ${d} AND EXISTS ${d}/CMakeLists.txt)
+    add_subdirectory(${d})
+  endif()
+endforeach()
