@@ -196,6 +196,28 @@ void Config::check_all_used() const {
         if (!used_.count(k)) fail(k, "unknown key (misspelled, or not used by this command)");
 }
 
+void Config::check_all_used_in(const std::vector<std::string>& sections) const {
+    std::vector<std::string> leaves;
+    collect_leaves(table_, "", leaves);
+    for (const auto& k : leaves) {
+        auto top = k.substr(0, k.find('.'));
+        bool in_scope = false;
+        for (const auto& s : sections) in_scope = in_scope || s == top;
+        if (in_scope && !used_.count(k))
+            fail(k, "unknown key (misspelled, or not used by this command)");
+    }
+    // A top-level section nobody knows about is a typo too.
+    static const char* known[] = {"system", "particle", "contact", "wall", "init", "run",
+                                  "output", "kinetic", "steady", "hydro", "fields", "collide",
+                                  "reproduce", "checkpoint"};
+    for (const auto& k : leaves) {
+        auto top = k.substr(0, k.find('.'));
+        bool ok = false;
+        for (const char* s : known) ok = ok || top == s;
+        if (!ok) fail(k, "unknown section '" + top + "'");
+    }
+}
+
 std::string Config::canonical_text() const {
     std::ostringstream ss;
     ss << table_;

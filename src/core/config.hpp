@@ -38,6 +38,9 @@ class Config {
 
     // Throws InputError listing the first key that was never read (unknown key).
     void check_all_used() const;
+    // The same, restricted to keys under the given top-level sections (a command reads only
+    // its own sections of a shared file such as configs/paper.toml).
+    void check_all_used_in(const std::vector<std::string>& sections) const;
 
     // Canonical TOML text of the configuration (after overrides): used for hashes and to
     // record the configuration next to the outputs.
