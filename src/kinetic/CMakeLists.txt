@@ -1,0 +1,2 @@
+add_library(granshear_kinetic STATIC radial_distribution.cpp jenkins_richman.cpp yoon_jenkins.cpp)
+target_link_libraries(granshear_kinetic PUBLIC granshear_core)

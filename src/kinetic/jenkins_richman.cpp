@@ -1,0 +1,85 @@
+#include "kinetic/jenkins_richman.hpp"
+#include "kinetic/radial_distribution.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace gs::kinetic {
+
+namespace {
+constexpr double pi = std::numbers::pi;
+const double sqrt_pi_over_2 = std::sqrt(pi / 2.0);
+const double sqrt_2pi = std::sqrt(2.0 * pi);
+
+// Each of eta and kappa is  prefactor * [a_inv / g + a_lin nu + a_sq nu^2 g]  (table).
+struct ThreeTermCoefficients {
+    double prefactor, a_inv, a_lin, a_sq;
+};
+ThreeTermCoefficients shear_viscosity_terms(double e) {
+    const double d = 7.0 - 3.0 * e;
+    return {sqrt_pi_over_2, 1.0 / d, (1.0 + e) * (3.0 * e + 1.0) / (4.0 * d),
+            ((1.0 + e) * (3.0 * e - 1.0) / (8.0 * d) + 1.0 / pi) * (1.0 + e)};
+}
+ThreeTermCoefficients conductivity_terms(double e) {
+    const double d = 19.0 - 15.0 * e;
+    return {sqrt_2pi, 1.0 / ((1.0 + e) * d), 3.0 * (2.0 * e * e + e + 1.0) / (8.0 * d),
+            (9.0 * (1.0 + e) * (2.0 * e - 1.0) / (32.0 * d) + 1.0 / (2.0 * pi)) * (1.0 + e)};
+}
+// lambda = -lambda_prefactor [4/g + 3 (1 + e) nu] (1/nu) d(nu^2 g)/dnu   (table)
+double lambda_prefactor(double e) {
+    return sqrt_pi_over_2 * 3.0 * e * (1.0 - e) / (16.0 * (19.0 - 15.0 * e));
+}
+} // namespace
+
+TransportCoefficients jenkins_richman(double nu, double e) {
+    check_kinetic_domain(nu, e, "jenkins_richman");
+    const double g = radial_distribution(nu, e);
+    const double dg = radial_distribution_derivative(nu, e);
+    const double s = nu * nu * g;         // nu^2 g
+    const double l = 2.0 * g + nu * dg;   // (1/nu) d(nu^2 g)/dnu, finite at nu -> 0
+    const auto ev = shear_viscosity_terms(e);
+    const auto ek = conductivity_terms(e);
+    TransportCoefficients c{};
+    c.p = 0.5 * nu + 0.5 * (1.0 + e) * s;                      // p = nu [1 + (1+e) nu g] / 2
+    c.xi = (1.0 + e) * s / sqrt_2pi;                           // xi = (1+e) nu^2 g / sqrt(2 pi)
+    c.eta = ev.prefactor * (ev.a_inv / g + ev.a_lin * nu + ev.a_sq * s);
+    c.kappa = ek.prefactor * (ek.a_inv / g + ek.a_lin * nu + ek.a_sq * s);
+    c.lambda = -lambda_prefactor(e) * (4.0 / g + 3.0 * (1.0 + e) * nu) * l;
+    return c;
+}
+
+TransportCoefficients jenkins_richman_derivative(double nu, double e) {
+    check_kinetic_domain(nu, e, "jenkins_richman_derivative");
+    const double g = radial_distribution(nu, e);
+    const double dg = radial_distribution_derivative(nu, e);
+    const double d2g = radial_distribution_second_derivative(nu, e);
+    const double ds = 2.0 * nu * g + nu * nu * dg; // d(nu^2 g)/dnu
+    const double l = 2.0 * g + nu * dg;
+    const double dl = 3.0 * dg + nu * d2g;
+    const double dinv_g = -dg / (g * g);
+    const auto ev = shear_viscosity_terms(e);
+    const auto ek = conductivity_terms(e);
+    TransportCoefficients c{};
+    c.p = 0.5 + 0.5 * (1.0 + e) * ds;
+    c.xi = (1.0 + e) * ds / sqrt_2pi;
+    c.eta = ev.prefactor * (ev.a_inv * dinv_g + ev.a_lin + ev.a_sq * ds);
+    c.kappa = ek.prefactor * (ek.a_inv * dinv_g + ek.a_lin + ek.a_sq * ds);
+    const double bracket = 4.0 / g + 3.0 * (1.0 + e) * nu;
+    const double dbracket = 4.0 * dinv_g + 3.0 * (1.0 + e);
+    c.lambda = -lambda_prefactor(e) * (dbracket * l + bracket * dl);
+    return c;
+}
+
+double collisional_dissipation_coefficient(double nu, double e) {
+    check_kinetic_domain(nu, e, "collisional_dissipation_coefficient");
+    return (1.0 - e * e) / (4.0 * sqrt_2pi) * nu * nu * radial_distribution(nu, e);
+}
+
+// chi* of Section III as printed.
+double collisional_dissipation(double nu, double theta, double div_u, double e) {
+    const double st = std::sqrt(theta);
+    return collisional_dissipation_coefficient(nu, e) * st *
+           (4.0 * theta - 3.0 * sqrt_pi_over_2 * st * div_u);
+}
+
+} // namespace gs::kinetic

@@ -1,0 +1,2 @@
+granshear_add_test(test_kinetic SOURCES test_radial_distribution.cpp test_jenkins_richman.cpp
+                   LIBS granshear_kinetic granshear_core)
