@@ -35,13 +35,13 @@ TransportCoefficients jenkins_richman(double nu, double e) {
     check_kinetic_domain(nu, e, "jenkins_richman");
     const double g = radial_distribution(nu, e);
     const double dg = radial_distribution_derivative(nu, e);
-    const double s = nu * nu * g;         // nu^2 g
-    const double l = 2.0 * g + nu * dg;   // (1/nu) d(nu^2 g)/dnu, finite at nu -> 0
+    const double s = nu * nu * g;       // nu^2 g
+    const double l = 2.0 * g + nu * dg; // (1/nu) d(nu^2 g)/dnu, finite at nu -> 0
     const auto ev = shear_viscosity_terms(e);
     const auto ek = conductivity_terms(e);
     TransportCoefficients c{};
-    c.p = 0.5 * nu + 0.5 * (1.0 + e) * s;                      // p = nu [1 + (1+e) nu g] / 2
-    c.xi = (1.0 + e) * s / sqrt_2pi;                           // xi = (1+e) nu^2 g / sqrt(2 pi)
+    c.p = 0.5 * nu + 0.5 * (1.0 + e) * s; // p = nu [1 + (1+e) nu g] / 2
+    c.xi = (1.0 + e) * s / sqrt_2pi;      // xi = (1+e) nu^2 g / sqrt(2 pi)
     c.eta = ev.prefactor * (ev.a_inv / g + ev.a_lin * nu + ev.a_sq * s);
     c.kappa = ek.prefactor * (ek.a_inv / g + ek.a_lin * nu + ek.a_sq * s);
     c.lambda = -lambda_prefactor(e) * (4.0 / g + 3.0 * (1.0 + e) * nu) * l;

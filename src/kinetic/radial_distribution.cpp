@@ -11,11 +11,10 @@ namespace gs::kinetic {
 void check_kinetic_domain(double nu, double e, const char* who) {
     if (!(nu > 0.0 && nu < close_packing_fraction))
         throw std::domain_error(fmt::format(
-            "{}: area fraction nu = {} is outside the kinetic model's range (0, nu_c = {})",
-            who, nu, close_packing_fraction));
+            "{}: area fraction nu = {} is outside the kinetic model's range (0, nu_c = {})", who,
+            nu, close_packing_fraction));
     if (!(e >= 0.0 && e <= 1.0))
-        throw std::domain_error(
-            fmt::format("{}: restitution e = {} is outside [0, 1]", who, e));
+        throw std::domain_error(fmt::format("{}: restitution e = {} is outside [0, 1]", who, e));
 }
 
 double radial_distribution_dilute(double nu) {
@@ -33,7 +32,9 @@ double radial_distribution_dilute_second_derivative(double nu) {
 
 namespace {
 // Free volume D(nu) = sqrt(nu_c nu) - nu so that g_f = 1 / ((1 + e) D).
-double free_volume(double nu) { return std::sqrt(close_packing_fraction * nu) - nu; }
+double free_volume(double nu) {
+    return std::sqrt(close_packing_fraction * nu) - nu;
+}
 double free_volume_derivative(double nu) {
     return 0.5 * std::sqrt(close_packing_fraction / nu) - 1.0;
 }
@@ -55,7 +56,9 @@ BlendWeights blend(double nu) {
 }
 } // namespace
 
-double radial_distribution_dense(double nu, double e) { return 1.0 / ((1.0 + e) * free_volume(nu)); }
+double radial_distribution_dense(double nu, double e) {
+    return 1.0 / ((1.0 + e) * free_volume(nu));
+}
 double radial_distribution_dense_derivative(double nu, double e) {
     const double d = free_volume(nu);
     return -free_volume_derivative(nu) / ((1.0 + e) * d * d);
@@ -67,7 +70,9 @@ double radial_distribution_dense_second_derivative(double nu, double e) {
     return (2.0 * d1 * d1 - d2) / ((1.0 + e) * d);
 }
 
-double radial_distribution_blend_weight(double nu) { return blend(nu).w; }
+double radial_distribution_blend_weight(double nu) {
+    return blend(nu).w;
+}
 
 // eq. (CS-f)
 double radial_distribution(double nu, double e) {

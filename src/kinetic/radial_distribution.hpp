@@ -9,9 +9,9 @@
 namespace gs::kinetic {
 
 // Constants of eq. (CS-f).
-inline constexpr double close_packing_fraction = 0.82;     // nu_c
-inline constexpr double blend_centre_fraction = 0.7006;    // nu_0
-inline constexpr double blend_width = 0.0111;              // m_0
+inline constexpr double close_packing_fraction = 0.82;  // nu_c
+inline constexpr double blend_centre_fraction = 0.7006; // nu_0
+inline constexpr double blend_width = 0.0111;           // m_0
 
 // Throws std::domain_error unless 0 < nu < nu_c and 0 <= e <= 1.  `who` names the caller.
 void check_kinetic_domain(double nu, double e, const char* who);

@@ -10,7 +10,8 @@ namespace gs::kinetic::testing {
 inline double fd_step(double nu) {
     return 1e-3 * std::min({nu, close_packing_fraction - nu, blend_width});
 }
-template <class F> double five_point_derivative(F f, double x, double h) {
+template <class F>
+double five_point_derivative(F f, double x, double h) {
     return (-f(x + 2 * h) + 8 * f(x + h) - 8 * f(x - h) + f(x - 2 * h)) / (12 * h);
 }
 } // namespace gs::kinetic::testing

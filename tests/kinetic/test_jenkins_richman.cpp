@@ -17,11 +17,16 @@ namespace {
 constexpr double pi = std::numbers::pi;
 double member(const TransportCoefficients& c, int i) {
     switch (i) {
-    case 0: return c.p;
-    case 1: return c.xi;
-    case 2: return c.eta;
-    case 3: return c.kappa;
-    default: return c.lambda;
+    case 0:
+        return c.p;
+    case 1:
+        return c.xi;
+    case 2:
+        return c.eta;
+    case 3:
+        return c.kappa;
+    default:
+        return c.lambda;
     }
 }
 const char* names[] = {"p", "xi", "eta", "kappa", "lambda"};
@@ -36,9 +41,9 @@ TEST(JenkinsRichman, DerivativesMatchFiniteDifference) {
             for (int i = 0; i < 5; ++i) {
                 const double fd = five_point_derivative(
                     [&](double x) { return member(jenkins_richman(x, e), i); }, nu, h);
-                const double scale = std::abs(member(an, i)) +
-                                     std::abs(member(c, i)) /
-                                         std::min(nu, close_packing_fraction - nu);
+                const double scale =
+                    std::abs(member(an, i)) +
+                    std::abs(member(c, i)) / std::min(nu, close_packing_fraction - nu);
                 EXPECT_NEAR(member(an, i), fd, 1e-7 * scale + 1e-300)
                     << names[i] << " nu = " << nu << " e = " << e;
             }
@@ -54,9 +59,10 @@ TEST(JenkinsRichman, TableValuesAtOnePoint) {
     const auto c = jenkins_richman(nu, e);
     EXPECT_NEAR(c.p, 0.5 * nu * (1 + (1 + e) * nu * g), 1e-15);
     EXPECT_NEAR(c.xi, (1 + e) * nu * nu * g / std::sqrt(2 * pi), 1e-15);
-    const double eta = std::sqrt(pi / 2) *
-                       (1 / ((7 - 3 * e) * g) + (1 + e) * (3 * e + 1) / (4 * (7 - 3 * e)) * nu +
-                        ((1 + e) * (3 * e - 1) / (8 * (7 - 3 * e)) + 1 / pi) * (1 + e) * nu * nu * g);
+    const double eta =
+        std::sqrt(pi / 2) *
+        (1 / ((7 - 3 * e) * g) + (1 + e) * (3 * e + 1) / (4 * (7 - 3 * e)) * nu +
+         ((1 + e) * (3 * e - 1) / (8 * (7 - 3 * e)) + 1 / pi) * (1 + e) * nu * nu * g);
     EXPECT_NEAR(c.eta, eta, 1e-14);
     const double kappa =
         std::sqrt(2 * pi) *
@@ -78,15 +84,17 @@ TEST(JenkinsRichman, ElasticLimit) {
         EXPECT_EQ(c.lambda, 0.0);
         EXPECT_EQ(jenkins_richman_derivative(nu, 1.0).lambda, 0.0);
         const double g = radial_distribution(nu, 1.0);
-        const double k = std::sqrt(2 * pi) / 8 * (1 / g + 3 * nu + (9.0 / 4 + 8 / pi) * nu * nu * g);
+        const double k =
+            std::sqrt(2 * pi) / 8 * (1 / g + 3 * nu + (9.0 / 4 + 8 / pi) * nu * nu * g);
         EXPECT_NEAR(c.kappa, k, 1e-13 * k);
         EXPECT_EQ(collisional_dissipation_coefficient(nu, 1.0), 0.0);
     }
 }
 
 TEST(JenkinsRichman, DiluteLimit) {
-    // nu -> 0: p -> nu/2 (ideal gas), eta -> sqrt(pi/2)/(7 - 3e), kappa -> sqrt(2 pi)/((1+e)(19-15e)),
-    // xi -> 0, and lambda -> -sqrt(pi/2) 3e(1-e)/(16(19-15e)) * 8 (since 4/g -> 4, (2g+nu g')->2).
+    // nu -> 0: p -> nu/2 (ideal gas), eta -> sqrt(pi/2)/(7 - 3e), kappa -> sqrt(2
+    // pi)/((1+e)(19-15e)), xi -> 0, and lambda -> -sqrt(pi/2) 3e(1-e)/(16(19-15e)) * 8 (since 4/g
+    // -> 4, (2g+nu g')->2).
     const double e = 0.798, nu = 1e-9;
     const auto c = jenkins_richman(nu, e);
     EXPECT_NEAR(c.p / nu, 0.5, 1e-8);

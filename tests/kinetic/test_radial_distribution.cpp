@@ -15,9 +15,11 @@ using gs::kinetic::testing::five_point_derivative;
 namespace {
 std::vector<double> sample_fractions() {
     std::vector<double> nus;
-    for (double nu = 0.001; nu < 0.81; nu *= 1.07) nus.push_back(nu);
+    for (double nu = 0.001; nu < 0.81; nu *= 1.07)
+        nus.push_back(nu);
     // dense sampling through the blend and up to the divergence
-    for (double nu = 0.66; nu < 0.81; nu += 0.0037) nus.push_back(nu);
+    for (double nu = 0.66; nu < 0.81; nu += 0.0037)
+        nus.push_back(nu);
     nus.push_back(0.81);
     nus.push_back(0.001);
     return nus;
@@ -68,17 +70,18 @@ TEST(RadialDistribution, BlendAroundNu0) {
     const double nu0 = blend_centre_fraction;
     EXPECT_DOUBLE_EQ(radial_distribution_blend_weight(nu0), 0.5);
     EXPECT_NEAR(radial_distribution(nu0, e),
-                0.5 * (radial_distribution_dilute(nu0) + radial_distribution_dense(nu0, e)),
-                1e-13);
+                0.5 * (radial_distribution_dilute(nu0) + radial_distribution_dense(nu0, e)), 1e-13);
     // Ten widths below nu_0 it is g_c, ten above it is g_f (weight e^-10 = 4.5e-5).
     const double below = nu0 - 10 * blend_width, above = nu0 + 10 * blend_width;
     const double wtail = 1.0 / (1.0 + std::exp(10.0));
-    EXPECT_NEAR(radial_distribution(below, e), radial_distribution_dilute(below),
-                1.01 * wtail *
-                    std::abs(radial_distribution_dense(below, e) - radial_distribution_dilute(below)));
-    EXPECT_NEAR(radial_distribution(above, e), radial_distribution_dense(above, e),
-                1.01 * wtail *
-                    std::abs(radial_distribution_dense(above, e) - radial_distribution_dilute(above)));
+    EXPECT_NEAR(
+        radial_distribution(below, e), radial_distribution_dilute(below),
+        1.01 * wtail *
+            std::abs(radial_distribution_dense(below, e) - radial_distribution_dilute(below)));
+    EXPECT_NEAR(
+        radial_distribution(above, e), radial_distribution_dense(above, e),
+        1.01 * wtail *
+            std::abs(radial_distribution_dense(above, e) - radial_distribution_dilute(above)));
     // Near nu_c g diverges like w g_f with g_f ~ 2 / ((1 + e)(nu_c - nu)), so
     // (1 + e)(nu_c - nu) g / 2 -> w(nu_c) = 1 - 2.1e-5 (the g_c share stays finite).
     const double nu = close_packing_fraction - 1e-8;
