@@ -1,0 +1,314 @@
+#include "hydro/hydro_system.hpp"
+
+#include "kinetic/jenkins_richman.hpp"
+#include "kinetic/radial_distribution.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace gs::hydro {
+
+namespace {
+const double sqrt_pi_over_2 = std::sqrt(std::numbers::pi / 2.0);
+const double sqrt_2pi = std::sqrt(2.0 * std::numbers::pi);
+} // namespace
+
+const char* to_string(HydroModel m) {
+    return m == HydroModel::full ? "full" : "simplified";
+}
+
+HydroSystem::HydroSystem(HydroModel model, HydroGrid grid, ModelParameters params)
+    : model_(model), grid_(grid), params_(params) {
+    if (grid_.intervals < 4) throw std::invalid_argument("hydro grid: need at least 4 intervals");
+    if (!(grid_.channel_width > 0.0)) throw std::invalid_argument("hydro grid: width <= 0");
+    const std::size_t n = grid_.nodes(), m = grid_.intervals;
+    for (auto* v : {&ws_.nu, &ws_.u_x, &ws_.u_y, &ws_.theta, &ws_.specific_energy, &ws_.p_yy,
+                    &ws_.chi, &ws_.eta_t, &ws_.kappa_t, &ws_.lambda_t, &ws_.div_u})
+        v->assign(n, 0.0);
+    for (auto* v : {&ws_.u_y_face, &ws_.nu_face, &ws_.mass_flux, &ws_.p_yx, &ws_.q})
+        v->assign(m, 0.0);
+}
+
+std::vector<double> HydroSystem::pack(const FieldProfile& f) const {
+    const int n = grid_.nodes();
+    for (const auto* v : {&f.nu, &f.u_x, &f.u_y, &f.theta})
+        if (static_cast<int>(v->size()) != n)
+            throw std::invalid_argument(
+                fmt::format("hydro: profile has {} points, the grid {}", v->size(), n));
+    std::vector<double> s(state_size(), 0.0);
+    for (int j = 0; j < grid_.intervals; ++j)
+        s[index_face_uy(j)] = 0.5 * (f.u_y[j] + f.u_y[j + 1]);
+    for (int j = 0; j < n; ++j) {
+        s[index_nu(j)] = f.nu[j];
+        if (model_ == HydroModel::full) {
+            const double vl = j > 0 ? s[index_face_uy(j - 1)] : -s[index_face_uy(0)];
+            const double vr = j < grid_.intervals ? s[index_face_uy(j)] : -s[index_face_uy(j - 1)];
+            const double uy = 0.5 * (vl + vr);
+            s[index_a(j)] = f.nu[j] * f.u_x[j];
+            s[index_b(j)] = 0.5 * f.nu[j] * (f.u_x[j] * f.u_x[j] + uy * uy + f.theta[j]);
+        } else {
+            s[index_a(j)] = f.u_x[j];
+            s[index_b(j)] = f.theta[j];
+        }
+    }
+    return s;
+}
+
+// Nodal primitive fields from the state; u_y at node j is the mean of its two faces, with the
+// mirror faces u_y(-1/2) = -u_y(1/2), u_y(N+1/2) = -u_y(N-1/2) (u_y = 0 at the walls).
+bool HydroSystem::primitives(const double* s, std::string* reason) const {
+    auto& w = ws_;
+    const int N = grid_.intervals;
+    for (int f = 0; f < N; ++f) {
+        w.u_y_face[f] = s[index_face_uy(f)];
+        if (!std::isfinite(w.u_y_face[f])) {
+            if (reason) *reason = fmt::format("u_y is not finite at y = {}", grid_.y(f) + 0.5 * grid_.spacing());
+            return false;
+        }
+    }
+    for (int j = 0; j <= N; ++j) {
+        const double nu = s[index_nu(j)];
+        const double vl = j > 0 ? w.u_y_face[j - 1] : -w.u_y_face[0];
+        const double vr = j < N ? w.u_y_face[j] : -w.u_y_face[N - 1];
+        const double uy = 0.5 * (vl + vr);
+        double ux, theta;
+        if (model_ == HydroModel::full) {
+            ux = s[index_a(j)] / nu;
+            theta = 2.0 * s[index_b(j)] / nu - ux * ux - uy * uy;
+        } else {
+            ux = s[index_a(j)];
+            theta = s[index_b(j)];
+        }
+        if (!(std::isfinite(nu) && std::isfinite(ux) && std::isfinite(theta))) {
+            if (reason) *reason = fmt::format("a field is not finite at y = {}", grid_.y(j));
+            return false;
+        }
+        if (!(nu > 0.0 && nu < kinetic::close_packing_fraction)) {
+            if (reason)
+                *reason = fmt::format("area fraction nu = {:.6g} left (0, nu_c) at y = {}", nu,
+                                      grid_.y(j));
+            return false;
+        }
+        if (!(theta > 0.0)) {
+            if (reason)
+                *reason = fmt::format("temperature theta = {:.6g} <= 0 at y = {}", theta, grid_.y(j));
+            return false;
+        }
+        w.nu[j] = nu;
+        w.u_x[j] = ux;
+        w.u_y[j] = uy;
+        w.theta[j] = theta;
+        w.specific_energy[j] = 0.5 * (ux * ux + uy * uy + theta);
+    }
+    return true;
+}
+
+// Transport coefficients on the nodes, stresses and fluxes on the faces, wall exchange.
+void HydroSystem::evaluate_fluxes() const {
+    auto& w = ws_;
+    const int N = grid_.intervals;
+    const double h = grid_.spacing();
+    const double e = params_.restitution;
+    const bool full = model_ == HydroModel::full;
+    const bool inelastic_gradients = full || params_.simplified_keeps_inelastic_gradients;
+    for (int j = 0; j <= N; ++j) {
+        const double nu = w.nu[j], theta = w.theta[j], st = std::sqrt(theta);
+        const auto c = kinetic::jenkins_richman(nu, e);
+        const double g = kinetic::radial_distribution(nu, e);
+        // du_y/dy on the node from its two faces (mirror faces at the walls).
+        const double vl = j > 0 ? w.u_y_face[j - 1] : -w.u_y_face[0];
+        const double vr = j < N ? w.u_y_face[j] : -w.u_y_face[N - 1];
+        const double div = (vr - vl) / h;
+        w.div_u[j] = div;
+        w.eta_t[j] = c.eta * st;
+        w.kappa_t[j] = c.kappa * st;
+        w.lambda_t[j] = inelastic_gradients ? c.lambda * theta * st : 0.0;
+        // P_yy = p theta - (xi + eta) theta^1/2 du_y/dy (P_ij as printed, full D;
+        // PAPER-NOTES 3); the simplified model drops the bulk viscosity xi.
+        const double bulk = full ? c.xi * st : 0.0;
+        w.p_yy[j] = c.p * theta - (bulk + w.eta_t[j]) * div;
+        // chi* (Section III); the simplified model keeps only 4 theta (its div-u part is a
+        // gradient coupled to 1 - e^2), see docs/hydro.md.
+        const double chi_coef = (1.0 - e * e) / (4.0 * sqrt_2pi) * nu * nu * g;
+        const double div_part = inelastic_gradients ? 3.0 * sqrt_pi_over_2 * st * div : 0.0;
+        w.chi[j] = chi_coef * st * (4.0 * theta - div_part);
+    }
+    for (int f = 0; f < N; ++f) {
+        const int l = f, r = f + 1;
+        w.nu_face[f] = 0.5 * (w.nu[l] + w.nu[r]);
+        w.mass_flux[f] = w.nu_face[f] * w.u_y_face[f];
+        // P_yx = -(eta/2) theta^1/2 du_x/dy (P_ij with D_xy = (du_x/dy)/2)
+        w.p_yx[f] = -0.25 * (w.eta_t[l] + w.eta_t[r]) * (w.u_x[r] - w.u_x[l]) / h;
+        // q_y = -kappa theta^1/2 dtheta/dy - lambda theta^3/2 dnu/dy
+        w.q[f] = -0.5 * (w.kappa_t[l] + w.kappa_t[r]) * (w.theta[r] - w.theta[l]) / h -
+                 0.5 * (w.lambda_t[l] + w.lambda_t[r]) * (w.nu[r] - w.nu[l]) / h;
+    }
+    const double uw = params_.wall_velocity;
+    w.bottom = johnson_jackson_exchange(params_.wall, -uw, w.nu[0], w.u_x[0], w.theta[0], e);
+    w.top = johnson_jackson_exchange(params_.wall, uw, w.nu[N], w.u_x[N], w.theta[N], e);
+}
+
+bool HydroSystem::valid(const double* state, std::string* reason) const {
+    return primitives(state, reason);
+}
+
+bool HydroSystem::rhs(const double* s, double* rate, std::string* reason) const {
+    if (!primitives(s, reason)) return false;
+    evaluate_fluxes();
+    const auto& w = ws_;
+    const int N = grid_.intervals;
+    const double h = grid_.spacing();
+
+    // Continuity (hydro1 / simple1), conservative: no mass crosses the walls.
+    for (int j = 0; j <= N; ++j) {
+        const double in = j > 0 ? w.mass_flux[j - 1] : 0.0;
+        const double out = j < N ? w.mass_flux[j] : 0.0;
+        rate[index_nu(j)] = (in - out) / (grid_.weight(j) * h);
+    }
+    // y-momentum on the faces: nu D_t u_y = -dP_yy/dy (the simplified model drops u_y du_y/dy).
+    for (int f = 0; f < N; ++f) {
+        double r = -(w.p_yy[f + 1] - w.p_yy[f]) / (h * w.nu_face[f]);
+        if (model_ == HydroModel::full) {
+            const double vl = f > 0 ? w.u_y_face[f - 1] : -w.u_y_face[0];
+            const double vr = f + 1 < N ? w.u_y_face[f + 1] : -w.u_y_face[N - 1];
+            r -= w.u_y_face[f] * (vr - vl) / (2.0 * h);
+        }
+        rate[index_face_uy(f)] = r;
+    }
+
+    if (model_ == HydroModel::full) {
+        // Face fluxes of x-momentum and total energy (advection with the mass flux, stress
+        // work, heat), then node balances; the walls give F_x and W - Gamma.
+        auto momentum_flux = [&](int f) {
+            return w.mass_flux[f] * 0.5 * (w.u_x[f] + w.u_x[f + 1]) + w.p_yx[f];
+        };
+        auto energy_flux = [&](int f) {
+            return w.mass_flux[f] * 0.5 * (w.specific_energy[f] + w.specific_energy[f + 1]) +
+                   w.p_yx[f] * 0.5 * (w.u_x[f] + w.u_x[f + 1]) +
+                   0.5 * (w.p_yy[f] + w.p_yy[f + 1]) * w.u_y_face[f] + w.q[f];
+        };
+        for (int j = 0; j <= N; ++j) {
+            double mom_in, mom_out, en_in, en_out;
+            if (j == 0) {
+                mom_in = w.bottom.shear_force;
+                en_in = w.bottom.work - w.bottom.dissipation;
+            } else {
+                mom_in = momentum_flux(j - 1);
+                en_in = energy_flux(j - 1);
+            }
+            if (j == N) {
+                mom_out = -w.top.shear_force;
+                en_out = -(w.top.work - w.top.dissipation);
+            } else {
+                mom_out = momentum_flux(j);
+                en_out = energy_flux(j);
+            }
+            const double vol = grid_.weight(j) * h;
+            rate[index_a(j)] = (mom_in - mom_out) / vol;
+            rate[index_b(j)] = (en_in - en_out) / vol - w.chi[j];
+        }
+    } else {
+        // simple2: nu du_x/dt = -dP_yx/dy; simple4 as corrected (docs/hydro.md):
+        // (nu/2) dtheta/dt = -(nu/2) u_y dtheta/dt - P_yx du_x/dy - P_yy du_y/dy - dq/dy - chi
+        // with the viscous heating -P_yx du_x/dy >= 0 shared by the two nodes of each face.
+        for (int j = 0; j <= N; ++j) {
+            const double vol = grid_.weight(j) * h;
+            double mom = 0.0, heat = 0.0;
+            if (j == 0) {
+                mom += w.bottom.shear_force;
+                heat += w.bottom.heat_into_gas;
+            } else {
+                mom += w.p_yx[j - 1];
+                heat += w.q[j - 1] - 0.5 * w.p_yx[j - 1] * (w.u_x[j] - w.u_x[j - 1]);
+            }
+            if (j == N) {
+                mom += w.top.shear_force;
+                heat += w.top.heat_into_gas;
+            } else {
+                mom -= w.p_yx[j];
+                heat += -w.q[j] - 0.5 * w.p_yx[j] * (w.u_x[j + 1] - w.u_x[j]);
+            }
+            heat += vol * (-w.p_yy[j] * w.div_u[j] - w.chi[j]);
+            double advection = 0.0;
+            if (j > 0 && j < N) advection = -w.u_y[j] * (w.theta[j + 1] - w.theta[j - 1]) / (2.0 * h);
+            rate[index_a(j)] = mom / (vol * w.nu[j]);
+            rate[index_b(j)] = advection + heat / (0.5 * w.nu[j] * vol);
+        }
+    }
+
+    // Running integrals of the energy budget.
+    double chi_total = 0.0;
+    for (int j = 0; j <= N; ++j) chi_total += grid_.weight(j) * h * w.chi[j];
+    const std::size_t base = field_size();
+    rate[base + integral_wall_work] = w.bottom.work + w.top.work;
+    rate[base + integral_wall_dissipation] = w.bottom.dissipation + w.top.dissipation;
+    rate[base + integral_collisional_dissipation] = chi_total;
+    rate[base + integral_slip_heating] = w.bottom.slip_heating + w.top.slip_heating;
+    return true;
+}
+
+FieldProfile HydroSystem::unpack(const double* state) const {
+    std::string reason;
+    if (!primitives(state, &reason))
+        throw std::domain_error("hydro: cannot read the fields: " + reason);
+    FieldProfile p;
+    for (int j = 0; j <= grid_.intervals; ++j) p.y.push_back(grid_.y(j));
+    p.nu = ws_.nu;
+    p.u_x = ws_.u_x;
+    p.u_y = ws_.u_y;
+    p.theta = ws_.theta;
+    return p;
+}
+
+DiagnosticProfile HydroSystem::diagnostics(const double* state) const {
+    DiagnosticProfile d;
+    static_cast<FieldProfile&>(d) = unpack(state);
+    evaluate_fluxes();
+    const auto& w = ws_;
+    const int N = grid_.intervals;
+    d.p_yy = w.p_yy;
+    d.p_xy.resize(N + 1);
+    d.q_y.resize(N + 1);
+    for (int j = 1; j < N; ++j) {
+        d.p_xy[j] = 0.5 * (w.p_yx[j - 1] + w.p_yx[j]);
+        d.q_y[j] = 0.5 * (w.q[j - 1] + w.q[j]);
+    }
+    // At the walls the Johnson-Jackson values: the y-flux of x-momentum is F_x into the gas at
+    // the bottom and -F_x at the top; likewise for the heat flux S - Gamma.
+    d.p_xy[0] = w.bottom.shear_force;
+    d.p_xy[N] = -w.top.shear_force;
+    d.q_y[0] = w.bottom.heat_into_gas;
+    d.q_y[N] = -w.top.heat_into_gas;
+    return d;
+}
+
+double HydroSystem::mass(const double* s) const {
+    double m = 0.0;
+    for (int j = 0; j <= grid_.intervals; ++j) m += grid_.weight(j) * s[index_nu(j)];
+    return m * grid_.spacing();
+}
+
+EnergyContent HydroSystem::energy(const double* s) const {
+    std::string reason;
+    if (!primitives(s, &reason)) throw std::domain_error("hydro: energy: " + reason);
+    EnergyContent c;
+    const auto& w = ws_;
+    for (int j = 0; j <= grid_.intervals; ++j) {
+        const double vol = grid_.weight(j) * grid_.spacing();
+        c.kinetic += vol * 0.5 * w.nu[j] * (w.u_x[j] * w.u_x[j] + w.u_y[j] * w.u_y[j]);
+        c.internal += vol * 0.5 * w.nu[j] * w.theta[j];
+    }
+    return c;
+}
+
+double HydroSystem::residual_norm(const double* rate) const {
+    double s = 0.0;
+    const std::size_t n = field_size();
+    for (std::size_t i = 0; i < n; ++i) s += rate[i] * rate[i];
+    return std::sqrt(s / static_cast<double>(n));
+}
+
+} // namespace gs::hydro

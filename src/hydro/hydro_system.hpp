@@ -1,0 +1,132 @@
+#pragma once
+// The 1D hydrodynamic equations of Section IV (fields depend on y and t only; u_x and u_y are
+// both kept), discretised by the method of lines on a staggered grid.  Derivation and every
+// deviation from the printed scheme: docs/hydro.md.
+//
+// Grid: nodes y_j = -Delta/2 + j h, j = 0..N (both walls are nodes); nu, u_x, theta live on the
+// nodes, each node owning the control volume [y_j - h/2, y_j + h/2] cut at the walls (half
+// volumes there, weight 1/2); u_y lives on the faces y_{j+1/2} (u_y = 0 at the walls), which
+// removes the odd-even staircase of a collocated central scheme (PAPER-NOTES 4).  All fluxes
+// are second-order central differences across a face.  The walls enter as fluxes: no mass,
+// the Johnson-Jackson shear force (8.4) and energy (8.6), (8.7).
+//
+// Two models share the grid:
+//  * full (hydro1-hydro3): conservative variables nu, m_x = nu u_x, E = nu (u_x^2 + u_y^2 +
+//    theta)/2 on nodes and u_y on faces; mass and total energy are conserved to round-off
+//    (the energy changes only by the wall exchange and the collisional loss chi).
+//  * simplified (simple1-simple4, as corrected in docs/hydro.md): primitive variables nu, u_x,
+//    theta on nodes and u_y on faces.
+//
+// The state vector is interleaved node by node, [nu_j, a_j, b_j, u_y(j+1/2)], so that the
+// Jacobian is banded (bandwidth() below), followed by four running integrals used for the
+// energy budget (integrated by the same time stepper, so the budget closes to round-off).
+#include "hydro/johnson_jackson.hpp"
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace gs::hydro {
+
+enum class HydroModel { full, simplified };
+const char* to_string(HydroModel m);
+
+struct HydroGrid {
+    double channel_width = 180.0; // Delta (in sigma)
+    int intervals = 180;          // N; h = Delta / N
+    double spacing() const { return channel_width / intervals; }
+    int nodes() const { return intervals + 1; }
+    double y(int j) const { return -0.5 * channel_width + j * spacing(); }
+    // Control-volume weight: 1/2 at the walls, 1 inside (trapezoidal rule).
+    double weight(int j) const { return (j == 0 || j == intervals) ? 0.5 : 1.0; }
+};
+
+struct ModelParameters {
+    double restitution = 0.798; // e of the hydrodynamic equations (Yoon-Jenkins)
+    JohnsonJacksonWall wall;
+    double wall_velocity = 1.0; // top wall moves at +wall_velocity, bottom at -wall_velocity
+    // Simplified model only: keep the lambda (grad nu) heat flux and the div-u part of chi,
+    // which the paper's reduction drops ("no coupling of gradients to 1 - e^2 terms").
+    bool simplified_keeps_inelastic_gradients = false;
+};
+
+// Nodal fields (u_y interpolated to the nodes, zero at the walls).
+struct FieldProfile {
+    std::vector<double> y, nu, u_x, u_y, theta;
+};
+
+// Nodal fields with the fluxes written by `granshear hydro`: P_xy, P_yy, q_y on the nodes
+// (interior: mean of the two face values; walls: the Johnson-Jackson values).
+struct DiagnosticProfile : FieldProfile {
+    std::vector<double> p_xy, p_yy, q_y;
+};
+
+// Energy bookkeeping (per unit length in x, paper units rho_p U^2 sigma / 4 and time 2 sigma/U).
+struct EnergyContent {
+    double kinetic = 0.0;  // sum_j w_j h nu (u_x^2 + u_y^2) / 2
+    double internal = 0.0; // sum_j w_j h nu theta / 2
+};
+
+// Indices of the running integrals after the fields.
+enum RunningIntegral : int {
+    integral_wall_work = 0,
+    integral_wall_dissipation = 1,
+    integral_collisional_dissipation = 2,
+    integral_slip_heating = 3,
+    running_integral_count = 4
+};
+
+class HydroSystem {
+  public:
+    HydroSystem(HydroModel model, HydroGrid grid, ModelParameters params);
+
+    HydroModel model() const { return model_; }
+    const HydroGrid& grid() const { return grid_; }
+    const ModelParameters& parameters() const { return params_; }
+
+    std::size_t field_size() const { return 4 * static_cast<std::size_t>(grid_.intervals) + 3; }
+    std::size_t state_size() const { return field_size() + running_integral_count; }
+    // Half-bandwidths (upper = lower) of the Jacobian of the field part.
+    int bandwidth() const { return 8; }
+
+    static std::size_t index_nu(int j) { return 4 * static_cast<std::size_t>(j); }
+    static std::size_t index_a(int j) { return 4 * static_cast<std::size_t>(j) + 1; }
+    static std::size_t index_b(int j) { return 4 * static_cast<std::size_t>(j) + 2; }
+    static std::size_t index_face_uy(int j) { return 4 * static_cast<std::size_t>(j) + 3; }
+
+    // State from nodal fields (u_y is averaged onto the faces; the running integrals are 0).
+    // Throws std::invalid_argument when the profile does not match the grid.
+    std::vector<double> pack(const FieldProfile& f) const;
+    FieldProfile unpack(const double* state) const;
+    DiagnosticProfile diagnostics(const double* state) const;
+
+    // Semi-discrete right-hand side d(state)/dt.  Returns false, and the reason, when the state
+    // lies outside the model's domain (non-finite, nu <= 0, nu >= nu_c, theta <= 0).
+    bool rhs(const double* state, double* rate, std::string* reason = nullptr) const;
+    bool valid(const double* state, std::string* reason = nullptr) const;
+
+    double mass(const double* state) const;             // sum_j w_j h nu_j
+    EnergyContent energy(const double* state) const;    // kinetic and internal parts
+    // Root mean square of d(fields)/dt (running integrals excluded): the steady residual.
+    double residual_norm(const double* rate) const;
+
+  private:
+    // Nodal and face quantities of one evaluation (reused between calls: not thread-safe).
+    struct Workspace {
+        // nodes
+        std::vector<double> nu, u_x, u_y, theta, specific_energy, p_yy, chi;
+        std::vector<double> eta_t, kappa_t, lambda_t, div_u; // eta theta^1/2, ..., du_y/dy
+        // faces j+1/2
+        std::vector<double> u_y_face, nu_face, mass_flux, p_yx, q;
+        WallExchange bottom{}, top{};
+    };
+    bool primitives(const double* state, std::string* reason) const;
+    void evaluate_fluxes() const;
+
+    HydroModel model_;
+    HydroGrid grid_;
+    ModelParameters params_;
+    mutable Workspace ws_;
+};
+
+} // namespace gs::hydro

@@ -1,0 +1,30 @@
+#include "hydro/johnson_jackson.hpp"
+
+#include "kinetic/radial_distribution.hpp"
+
+#include <cmath>
+
+namespace gs::hydro {
+
+// Omega below eq. (8.4).
+double wall_collision_frequency(double nu, double theta, double restitution) {
+    return nu * kinetic::radial_distribution(nu, restitution) * std::sqrt(theta);
+}
+
+// eqs. (8.4), (8.6), (8.7); signs fixed by the physics (PAPER-NOTES 4): the force opposes the
+// slip, the heat entering the gas is slip heating minus wall dissipation.
+WallExchange johnson_jackson_exchange(const JohnsonJacksonWall& wall, double wall_velocity,
+                                      double nu, double u_x, double theta, double restitution) {
+    WallExchange x{};
+    x.collision_frequency = wall_collision_frequency(nu, theta, restitution);
+    const double slip = u_x - wall_velocity;
+    const double friction = wall.prefactor * wall.roughness * x.collision_frequency;
+    x.shear_force = -friction * slip;
+    x.slip_heating = friction * slip * slip;
+    x.dissipation = wall.prefactor * wall.hardness * x.collision_frequency * theta;
+    x.heat_into_gas = x.slip_heating - x.dissipation;
+    x.work = x.shear_force * wall_velocity;
+    return x;
+}
+
+} // namespace gs::hydro
