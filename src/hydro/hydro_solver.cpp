@@ -15,10 +15,14 @@ double EnergyBudget::residual() const {
 
 const char* to_string(RunStatus s) {
     switch (s) {
-    case RunStatus::completed: return "completed";
-    case RunStatus::steady: return "steady";
-    case RunStatus::unstable: return "unstable";
-    case RunStatus::failed: return "failed";
+    case RunStatus::completed:
+        return "completed";
+    case RunStatus::steady:
+        return "steady";
+    case RunStatus::unstable:
+        return "unstable";
+    case RunStatus::failed:
+        return "failed";
     }
     return "?";
 }
@@ -60,10 +64,12 @@ void fill_end_of_run(const HydroSystem& sys, const std::vector<double>& state,
     s.budget.delta_kinetic = e1.kinetic - e0.kinetic;
     auto spread = [](const std::vector<double>& f, double& mean, double& dev) {
         mean = 0.0;
-        for (double v : f) mean += v;
+        for (double v : f)
+            mean += v;
         mean /= static_cast<double>(f.size());
         dev = 0.0;
-        for (double v : f) dev = std::max(dev, std::abs(v - mean));
+        for (double v : f)
+            dev = std::max(dev, std::abs(v - mean));
     };
     spread(d.p_yy, s.p_yy_mean, s.p_yy_spread);
     spread(d.p_xy, s.p_xy_mean, s.p_xy_spread);

@@ -65,7 +65,9 @@ bool HydroSystem::primitives(const double* s, std::string* reason) const {
     for (int f = 0; f < N; ++f) {
         w.u_y_face[f] = s[index_face_uy(f)];
         if (!std::isfinite(w.u_y_face[f])) {
-            if (reason) *reason = fmt::format("u_y is not finite at y = {}", grid_.y(f) + 0.5 * grid_.spacing());
+            if (reason)
+                *reason =
+                    fmt::format("u_y is not finite at y = {}", grid_.y(f) + 0.5 * grid_.spacing());
             return false;
         }
     }
@@ -94,7 +96,8 @@ bool HydroSystem::primitives(const double* s, std::string* reason) const {
         }
         if (!(theta > 0.0)) {
             if (reason)
-                *reason = fmt::format("temperature theta = {:.6g} <= 0 at y = {}", theta, grid_.y(j));
+                *reason =
+                    fmt::format("temperature theta = {:.6g} <= 0 at y = {}", theta, grid_.y(j));
             return false;
         }
         w.nu[j] = nu;
@@ -233,7 +236,8 @@ bool HydroSystem::rhs(const double* s, double* rate, std::string* reason) const 
             }
             heat += vol * (-w.p_yy[j] * w.div_u[j] - w.chi[j]);
             double advection = 0.0;
-            if (j > 0 && j < N) advection = -w.u_y[j] * (w.theta[j + 1] - w.theta[j - 1]) / (2.0 * h);
+            if (j > 0 && j < N)
+                advection = -w.u_y[j] * (w.theta[j + 1] - w.theta[j - 1]) / (2.0 * h);
             rate[index_a(j)] = mom / (vol * w.nu[j]);
             rate[index_b(j)] = advection + heat / (0.5 * w.nu[j] * vol);
         }
@@ -241,7 +245,8 @@ bool HydroSystem::rhs(const double* s, double* rate, std::string* reason) const 
 
     // Running integrals of the energy budget.
     double chi_total = 0.0;
-    for (int j = 0; j <= N; ++j) chi_total += grid_.weight(j) * h * w.chi[j];
+    for (int j = 0; j <= N; ++j)
+        chi_total += grid_.weight(j) * h * w.chi[j];
     const std::size_t base = field_size();
     rate[base + integral_wall_work] = w.bottom.work + w.top.work;
     rate[base + integral_wall_dissipation] = w.bottom.dissipation + w.top.dissipation;
@@ -255,7 +260,8 @@ FieldProfile HydroSystem::unpack(const double* state) const {
     if (!primitives(state, &reason))
         throw std::domain_error("hydro: cannot read the fields: " + reason);
     FieldProfile p;
-    for (int j = 0; j <= grid_.intervals; ++j) p.y.push_back(grid_.y(j));
+    for (int j = 0; j <= grid_.intervals; ++j)
+        p.y.push_back(grid_.y(j));
     p.nu = ws_.nu;
     p.u_x = ws_.u_x;
     p.u_y = ws_.u_y;
@@ -287,7 +293,8 @@ DiagnosticProfile HydroSystem::diagnostics(const double* state) const {
 
 double HydroSystem::mass(const double* s) const {
     double m = 0.0;
-    for (int j = 0; j <= grid_.intervals; ++j) m += grid_.weight(j) * s[index_nu(j)];
+    for (int j = 0; j <= grid_.intervals; ++j)
+        m += grid_.weight(j) * s[index_nu(j)];
     return m * grid_.spacing();
 }
 
@@ -307,7 +314,8 @@ EnergyContent HydroSystem::energy(const double* s) const {
 double HydroSystem::residual_norm(const double* rate) const {
     double s = 0.0;
     const std::size_t n = field_size();
-    for (std::size_t i = 0; i < n; ++i) s += rate[i] * rate[i];
+    for (std::size_t i = 0; i < n; ++i)
+        s += rate[i] * rate[i];
     return std::sqrt(s / static_cast<double>(n));
 }
 

@@ -105,8 +105,8 @@ class HydroSystem {
     bool rhs(const double* state, double* rate, std::string* reason = nullptr) const;
     bool valid(const double* state, std::string* reason = nullptr) const;
 
-    double mass(const double* state) const;             // sum_j w_j h nu_j
-    EnergyContent energy(const double* state) const;    // kinetic and internal parts
+    double mass(const double* state) const;          // sum_j w_j h nu_j
+    EnergyContent energy(const double* state) const; // kinetic and internal parts
     // Root mean square of d(fields)/dt (running integrals excluded): the steady residual.
     double residual_norm(const double* rate) const;
 

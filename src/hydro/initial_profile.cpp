@@ -16,7 +16,8 @@ FieldProfile analytic_initial_profile(const HydroGrid& grid, double nu_bar, doub
     for (int j = 0; j < grid.nodes(); ++j) {
         const double y = grid.y(j);
         p.y.push_back(y);
-        p.nu.push_back(nu_bar * (1.0 + perturbation * std::cos(2.0 * std::numbers::pi * y / delta)));
+        p.nu.push_back(nu_bar *
+                       (1.0 + perturbation * std::cos(2.0 * std::numbers::pi * y / delta)));
         p.u_x.push_back(2.0 * wall_velocity * y / delta);
         p.u_y.push_back(0.0);
         p.theta.push_back(theta0);
@@ -36,9 +37,9 @@ FieldProfile interpolate_profile(const HydroGrid& grid, const std::vector<double
         if (!(y[i] > y[i - 1])) throw std::invalid_argument("profile: y must increase strictly");
     const double lo = grid.y(0), hi = grid.y(grid.intervals);
     if (y.front() > lo + max_gap || y.back() < hi - max_gap)
-        throw std::invalid_argument(fmt::format(
-            "profile: y covers [{}, {}], the channel [{}, {}] (allowed gap {})", y.front(),
-            y.back(), lo, hi, max_gap));
+        throw std::invalid_argument(
+            fmt::format("profile: y covers [{}, {}], the channel [{}, {}] (allowed gap {})",
+                        y.front(), y.back(), lo, hi, max_gap));
     auto interp = [&](const std::vector<double>& f, double x) {
         if (f.empty()) return 0.0;
         if (x <= y.front()) return f.front();

@@ -16,8 +16,8 @@
 namespace gs::hydro {
 
 struct JohnsonJacksonWall {
-    double roughness = 0.20; // phi, eq. (8.4)
-    double hardness = 0.24;  // Phi, eq. (8.7)
+    double roughness = 0.20;                   // phi, eq. (8.4)
+    double hardness = 0.24;                    // Phi, eq. (8.7)
     double prefactor = 0.78539816339744830962; // c = pi/4 (m = pi rho_p sigma^2 / 4)
 };
 

@@ -9,7 +9,8 @@ namespace gs::hydro {
 
 std::vector<int> ParityPolynomial::powers() const {
     std::vector<int> p;
-    for (int k = parity == Parity::even ? 0 : 1; k <= max_degree; k += 2) p.push_back(k);
+    for (int k = parity == Parity::even ? 0 : 1; k <= max_degree; k += 2)
+        p.push_back(k);
     return p;
 }
 
@@ -17,12 +18,14 @@ double ParityPolynomial::operator()(double y) const {
     // Horner in y^2: f = y^first * sum_k c_k (y^2)^k
     const double y2 = y * y;
     double s = 0.0;
-    for (auto it = coefficients.rbegin(); it != coefficients.rend(); ++it) s = s * y2 + *it;
+    for (auto it = coefficients.rbegin(); it != coefficients.rend(); ++it)
+        s = s * y2 + *it;
     return parity == Parity::even ? s : s * y;
 }
 
-PolynomialFitResult fit_parity_polynomial(const std::vector<double>& y, const std::vector<double>& f,
-                                          Parity parity, int max_degree, double scale) {
+PolynomialFitResult fit_parity_polynomial(const std::vector<double>& y,
+                                          const std::vector<double>& f, Parity parity,
+                                          int max_degree, double scale) {
     if (y.size() != f.size()) throw std::invalid_argument("polynomial fit: y and f differ in size");
     if (max_degree < 0 || (max_degree % 2 == 0) != (parity == Parity::even))
         throw std::invalid_argument("polynomial fit: max_degree has the wrong parity");
@@ -38,12 +41,14 @@ PolynomialFitResult fit_parity_polynomial(const std::vector<double>& y, const st
     Eigen::VectorXd b(n);
     for (int i = 0; i < n; ++i) {
         const double s = y[i] / scale;
-        for (int k = 0; k < m; ++k) a(i, k) = std::pow(s, powers[k]);
+        for (int k = 0; k < m; ++k)
+            a(i, k) = std::pow(s, powers[k]);
         b(i) = f[i];
     }
     const Eigen::VectorXd c = a.colPivHouseholderQr().solve(b);
     poly.coefficients.resize(m);
-    for (int k = 0; k < m; ++k) poly.coefficients[k] = c(k) / std::pow(scale, powers[k]);
+    for (int k = 0; k < m; ++k)
+        poly.coefficients[k] = c(k) / std::pow(scale, powers[k]);
     PolynomialFitResult r;
     r.polynomial = poly;
     r.points = n;

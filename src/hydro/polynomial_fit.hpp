@@ -27,7 +27,8 @@ struct PolynomialFitResult {
 // Fits f(y) by the parity polynomial up to max_degree (inclusive).  scale (> 0) only
 // conditions the solve (typically Delta/2).  Throws std::invalid_argument on bad sizes, a
 // max_degree of the wrong parity, or fewer points than coefficients.
-PolynomialFitResult fit_parity_polynomial(const std::vector<double>& y, const std::vector<double>& f,
-                                          Parity parity, int max_degree, double scale);
+PolynomialFitResult fit_parity_polynomial(const std::vector<double>& y,
+                                          const std::vector<double>& f, Parity parity,
+                                          int max_degree, double scale);
 
 } // namespace gs::hydro

@@ -23,13 +23,13 @@ namespace {
 // before t_target is shortened so that reports fall on the requested times.
 class Rk4 final : public TimeIntegrator {
   public:
-    Rk4(const HydroSystem& sys, double dt, double t0, std::vector<double> y0)
-        : sys_(sys), dt_(dt) {
+    Rk4(const HydroSystem& sys, double dt, double t0, std::vector<double> y0) : sys_(sys), dt_(dt) {
         if (!(dt > 0.0)) throw std::invalid_argument("rk4: time step must be positive");
         t_ = t0;
         y_ = std::move(y0);
         const std::size_t n = y_.size();
-        for (auto* v : {&k1_, &k2_, &k3_, &k4_, &tmp_}) v->assign(n, 0.0);
+        for (auto* v : {&k1_, &k2_, &k3_, &k4_, &tmp_})
+            v->assign(n, 0.0);
     }
 
     AdvanceStatus advance_to(double t_target) override {
@@ -56,11 +56,14 @@ class Rk4 final : public TimeIntegrator {
     bool step(double dt, std::string& why) {
         const std::size_t n = y_.size();
         if (!sys_.rhs(y_.data(), k1_.data(), &why)) return false;
-        for (std::size_t i = 0; i < n; ++i) tmp_[i] = y_[i] + 0.5 * dt * k1_[i];
+        for (std::size_t i = 0; i < n; ++i)
+            tmp_[i] = y_[i] + 0.5 * dt * k1_[i];
         if (!sys_.rhs(tmp_.data(), k2_.data(), &why)) return false;
-        for (std::size_t i = 0; i < n; ++i) tmp_[i] = y_[i] + 0.5 * dt * k2_[i];
+        for (std::size_t i = 0; i < n; ++i)
+            tmp_[i] = y_[i] + 0.5 * dt * k2_[i];
         if (!sys_.rhs(tmp_.data(), k3_.data(), &why)) return false;
-        for (std::size_t i = 0; i < n; ++i) tmp_[i] = y_[i] + dt * k3_[i];
+        for (std::size_t i = 0; i < n; ++i)
+            tmp_[i] = y_[i] + dt * k3_[i];
         if (!sys_.rhs(tmp_.data(), k4_.data(), &why)) return false;
         for (std::size_t i = 0; i < n; ++i)
             tmp_[i] = y_[i] + dt / 6.0 * (k1_[i] + 2.0 * k2_[i] + 2.0 * k3_[i] + k4_[i]);
@@ -134,9 +137,9 @@ class Cvode final : public TimeIntegrator {
         CVodeGetNumSteps(mem_, &nst);
         steps_ = nst;
         if (flag < 0) {
-            message_ = fmt::format("CVODE failed at t = {:.6g} ({}){}", tret,
-                                   CVodeGetReturnFlagName(flag),
-                                   last_reason_.empty() ? "" : "; last rejected state: " + last_reason_);
+            message_ =
+                fmt::format("CVODE failed at t = {:.6g} ({}){}", tret, CVodeGetReturnFlagName(flag),
+                            last_reason_.empty() ? "" : "; last rejected state: " + last_reason_);
             // Keep the last good state (CVODE leaves y at its last successful step).
             std::string why;
             if (sys_.valid(N_VGetArrayPointer(y_nv_), &why)) copy_out(tret);

@@ -46,7 +46,7 @@ class TimeIntegrator {
 };
 
 std::unique_ptr<TimeIntegrator> make_integrator(const HydroSystem& system,
-                                                const IntegratorSettings& settings,
-                                                double t0, std::vector<double> y0);
+                                                const IntegratorSettings& settings, double t0,
+                                                std::vector<double> y0);
 
 } // namespace gs::hydro
