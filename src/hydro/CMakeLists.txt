@@ -7,5 +7,5 @@ add_library(granshear_hydro STATIC
   hydro_solver.cpp)
 target_link_libraries(granshear_hydro
   PUBLIC granshear_kinetic granshear_core
-  PRIVATE Eigen3::Eigen SUNDIALS::cvodes SUNDIALS::nvecserial SUNDIALS::sunmatrixband
+  PRIVATE Eigen3::Eigen SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixband
           SUNDIALS::sunlinsolband)

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include <cvodes/cvodes.h>
+#include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_band.h>
@@ -80,10 +80,13 @@ class Rk4 final : public TimeIntegrator {
 };
 
 // CVODE BDF with Newton iterations and a banded difference-quotient Jacobian (the field part of
-// the Jacobian is exactly banded).  The running integrals of the energy budget are CVODE
-// quadratures (the CVODES variant of the solver): they are integrated by the same BDF formula
-// from the converged fields but kept out of the Newton system, whose band could not hold their
-// dense Jacobian rows (an approximate row there breaks the budget's linear invariant).
+// the Jacobian is exactly banded).  The running integrals of the energy budget are kept out of
+// CVODE: their rows of the Jacobian are dense (an approximate band row there breaks the
+// budget's linear invariant), so they are integrated after each internal step by 3-point
+// Gauss-Legendre quadrature of their rates along CVODE's interpolating polynomial of that step
+// (CVodeGetDky).  The budget then closes to the local error of the BDF solution.  (Plain CVODE,
+// not CVODES: other granshear modules link libsundials_cvode, and the two libraries export the
+// same symbols.)
 class Cvode final : public TimeIntegrator {
   public:
     Cvode(const HydroSystem& sys, const IntegratorSettings& s, double t0, std::vector<double> y0)
@@ -92,73 +95,85 @@ class Cvode final : public TimeIntegrator {
         y_ = std::move(y0);
         nf_ = sys.field_size();
         const auto n = static_cast<sunindextype>(nf_);
-        const auto nq = static_cast<sunindextype>(y_.size() - nf_);
         rate_.assign(y_.size(), 0.0);
         check(SUNContext_Create(nullptr, &ctx_), "SUNContext_Create");
         y_nv_ = N_VNew_Serial(n, ctx_);
-        q_nv_ = N_VNew_Serial(nq, ctx_);
-        if (!y_nv_ || !q_nv_) throw std::runtime_error("cvode: N_VNew_Serial failed");
+        dky_nv_ = N_VNew_Serial(n, ctx_);
+        if (!y_nv_ || !dky_nv_) throw std::runtime_error("cvode: N_VNew_Serial failed");
         std::copy(y_.begin(), y_.begin() + nf_, N_VGetArrayPointer(y_nv_));
-        std::copy(y_.begin() + nf_, y_.end(), N_VGetArrayPointer(q_nv_));
         mem_ = CVodeCreate(CV_BDF, ctx_);
         if (!mem_) throw std::runtime_error("cvode: CVodeCreate failed");
         check(CVodeInit(mem_, &Cvode::rhs_callback, t0, y_nv_), "CVodeInit");
         check(CVodeSetUserData(mem_, this), "CVodeSetUserData");
         check(CVodeSStolerances(mem_, s.relative_tolerance, s.absolute_tolerance),
               "CVodeSStolerances");
-        check(CVodeQuadInit(mem_, &Cvode::quadrature_callback, q_nv_), "CVodeQuadInit");
-        check(CVodeSetQuadErrCon(mem_, SUNFALSE), "CVodeSetQuadErrCon");
         const sunindextype bw = sys.bandwidth();
         matrix_ = SUNBandMatrix(n, bw, bw, ctx_);
         solver_ = SUNLinSol_Band(y_nv_, matrix_, ctx_);
         if (!matrix_ || !solver_) throw std::runtime_error("cvode: band matrix/solver failed");
         check(CVodeSetLinearSolver(mem_, solver_, matrix_), "CVodeSetLinearSolver");
-        check(CVodeSetMaxNumSteps(mem_, s.max_steps_per_interval), "CVodeSetMaxNumSteps");
         check(CVodeSetMaxErrTestFails(mem_, 20), "CVodeSetMaxErrTestFails");
         check(CVodeSetMaxConvFails(mem_, 50), "CVodeSetMaxConvFails");
         // CVODE's own warnings go nowhere: failures are reported through message().
         check(CVodeSetErrHandlerFn(mem_, &Cvode::silent_errors, nullptr), "CVodeSetErrHandlerFn");
+        max_steps_ = s.max_steps_per_interval;
     }
     ~Cvode() override {
         if (mem_) CVodeFree(&mem_);
         if (solver_) SUNLinSolFree(solver_);
         if (matrix_) SUNMatDestroy(matrix_);
         if (y_nv_) N_VDestroy(y_nv_);
-        if (q_nv_) N_VDestroy(q_nv_);
+        if (dky_nv_) N_VDestroy(dky_nv_);
         if (ctx_) SUNContext_Free(&ctx_);
     }
 
     AdvanceStatus advance_to(double t_target) override {
         if (t_target <= t_) return AdvanceStatus::ok;
         check(CVodeSetStopTime(mem_, t_target), "CVodeSetStopTime");
-        sunrealtype tret = t_;
-        const int flag = CVode(mem_, t_target, y_nv_, &tret, CV_NORMAL);
-        long nst = 0;
-        CVodeGetNumSteps(mem_, &nst);
-        steps_ = nst;
-        if (flag < 0) {
-            message_ =
-                fmt::format("CVODE failed at t = {:.6g} ({}){}", tret, CVodeGetReturnFlagName(flag),
-                            last_reason_.empty() ? "" : "; last rejected state: " + last_reason_);
-            // Keep the last good state (CVODE leaves y at its last successful step).
-            std::string why;
-            if (sys_.valid(N_VGetArrayPointer(y_nv_), &why)) copy_out(tret);
-            return AdvanceStatus::failed;
+        long taken = 0;
+        while (t_ < t_target) {
+            sunrealtype tret = t_;
+            const int flag = CVode(mem_, t_target, y_nv_, &tret, CV_ONE_STEP);
+            if (flag < 0 || ++taken > max_steps_) {
+                message_ = fmt::format(
+                    "CVODE failed at t = {:.6g} ({}){}", t_,
+                    flag < 0 ? CVodeGetReturnFlagName(flag) : "too many steps",
+                    last_reason_.empty() ? "" : "; last rejected state: " + last_reason_);
+                // The state stays that of the last successful step (copied below each step).
+                return AdvanceStatus::failed;
+            }
+            if (!integrate_budget(t_, tret)) {
+                message_ = fmt::format("CVODE: the interpolated state left the model's domain "
+                                       "between t = {:.6g} and {:.6g}",
+                                       t_, tret);
+                return AdvanceStatus::failed;
+            }
+            const double* p = N_VGetArrayPointer(y_nv_);
+            std::copy(p, p + nf_, y_.begin());
+            t_ = tret;
+            ++steps_;
         }
-        copy_out(tret);
         return AdvanceStatus::ok;
     }
 
   private:
-    void copy_out(sunrealtype tret) {
-        const double* p = N_VGetArrayPointer(y_nv_);
-        std::copy(p, p + nf_, y_.begin());
-        sunrealtype tq = tret;
-        if (CVodeGetQuad(mem_, &tq, q_nv_) >= 0) {
-            const double* q = N_VGetArrayPointer(q_nv_);
-            std::copy(q, q + (y_.size() - nf_), y_.begin() + nf_);
+    // 3-point Gauss-Legendre quadrature of the running-integral rates over [ta, tb] along the
+    // step's interpolating polynomial.
+    bool integrate_budget(double ta, double tb) {
+        static const double node[3] = {-0.7745966692414833770, 0.0, 0.7745966692414833770};
+        static const double weight[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
+        const double mid = 0.5 * (ta + tb), half = 0.5 * (tb - ta);
+        const std::size_t nq = y_.size() - nf_;
+        std::vector<double> sum(nq, 0.0);
+        for (int k = 0; k < 3; ++k) {
+            if (CVodeGetDky(mem_, mid + half * node[k], 0, dky_nv_) < 0) return false;
+            if (!sys_.rhs(N_VGetArrayPointer(dky_nv_), rate_.data())) return false;
+            for (std::size_t i = 0; i < nq; ++i)
+                sum[i] += weight[k] * rate_[nf_ + i];
         }
-        t_ = tret;
+        for (std::size_t i = 0; i < nq; ++i)
+            y_[nf_ + i] += half * sum[i];
+        return true;
     }
     // HydroSystem::rhs reads only the fields and writes fields and running integrals.
     static int rhs_callback(sunrealtype, N_Vector y, N_Vector ydot, void* user) {
@@ -173,12 +188,6 @@ class Cvode final : public TimeIntegrator {
         std::copy(self->rate_.begin(), self->rate_.begin() + self->nf_, N_VGetArrayPointer(ydot));
         return 0;
     }
-    static int quadrature_callback(sunrealtype, N_Vector y, N_Vector qdot, void* user) {
-        auto* self = static_cast<Cvode*>(user);
-        if (!self->sys_.rhs(N_VGetArrayPointer(y), self->rate_.data())) return 1;
-        std::copy(self->rate_.begin() + self->nf_, self->rate_.end(), N_VGetArrayPointer(qdot));
-        return 0;
-    }
     static void silent_errors(int, const char*, const char*, char*, void*) {}
     static void check(int flag, const char* what) {
         if (flag < 0) throw std::runtime_error(fmt::format("cvode: {} failed ({})", what, flag));
@@ -186,12 +195,13 @@ class Cvode final : public TimeIntegrator {
 
     const HydroSystem& sys_;
     SUNContext ctx_ = nullptr;
-    N_Vector y_nv_ = nullptr, q_nv_ = nullptr;
+    N_Vector y_nv_ = nullptr, dky_nv_ = nullptr;
     std::size_t nf_ = 0;
     std::vector<double> rate_;
     void* mem_ = nullptr;
     SUNMatrix matrix_ = nullptr;
     SUNLinearSolver solver_ = nullptr;
+    long max_steps_ = 0;
     std::string last_reason_;
 };
 

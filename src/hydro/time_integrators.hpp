@@ -22,7 +22,7 @@ struct IntegratorSettings {
     double time_step = 0.01;          // RK4 step (paper: 0.01)
     double relative_tolerance = 1e-6; // CVODE
     double absolute_tolerance = 1e-10;
-    long max_steps_per_interval = 2000000; // CVODE internal steps between two reports
+    long max_steps_per_interval = 2000000; // CVODE internal steps between two reports (limit)
 };
 
 enum class AdvanceStatus { ok, unstable, failed };

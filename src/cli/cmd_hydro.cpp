@@ -1,0 +1,384 @@
+// `granshear hydro [CONFIG] [--model full|simplified] [--integrator rk4|cvode]
+//                  [--init FILE | --init-dem DIR] [--out DIR]`:
+// the 1D hydrodynamic simulation of the paper's Section IV (library: src/hydro/, derivation:
+// docs/hydro.md).  This file only reads the configuration and input profiles and writes the
+// outputs; the physics is in gs::hydro.
+#include "cli/common.hpp"
+#include "cli/registry.hpp"
+#include "core/io.hpp"
+#include "hydro/hydro_solver.hpp"
+#include "hydro/initial_profile.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+namespace gs::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+struct HydroOptions {
+    std::string config;
+    std::string out = "out/hydro";
+    std::string model;      // overrides hydro.model
+    std::string integrator; // overrides hydro.integrator
+    std::string init_file;
+    std::string init_dem;
+    std::optional<double> init_time;
+    std::vector<std::string> sets;
+    bool until_steady = false;
+    bool force = false;
+    bool quiet = false;
+};
+
+std::string time_label(double t) {
+    return fmt::format("{:g}", t);
+}
+
+hydro::HydroModel parse_model(core::Config& cfg, const std::string& s) {
+    if (s == "full") return hydro::HydroModel::full;
+    if (s == "simplified") return hydro::HydroModel::simplified;
+    cfg.fail("hydro.model", fmt::format("'{}' is not one of full, simplified", s));
+}
+hydro::IntegratorKind parse_integrator(core::Config& cfg, const std::string& s) {
+    if (s == "rk4") return hydro::IntegratorKind::rk4;
+    if (s == "cvode") return hydro::IntegratorKind::cvode;
+    cfg.fail("hydro.integrator", fmt::format("'{}' is not one of rk4, cvode", s));
+}
+
+json fit_json(const hydro::PolynomialFitResult& f) {
+    json j;
+    j["powers"] = f.polynomial.powers();
+    j["coefficients"] = f.polynomial.coefficients;
+    j["rms_residual"] = f.rms_residual;
+    j["points"] = f.points;
+    return j;
+}
+
+void write_profile(const fs::path& path, const hydro::ProfileSnapshot& s) {
+    const auto& p = s.profile;
+    core::CsvWriter w(path, {"y", "nu", "u_x", "u_y", "theta", "P_xy", "P_yy", "q_y"});
+    for (std::size_t j = 0; j < p.y.size(); ++j)
+        w.row({p.y[j], p.nu[j], p.u_x[j], p.u_y[j], p.theta[j], p.p_xy[j], p.p_yy[j], p.q_y[j]});
+    w.close();
+}
+
+// Reads a profile table (y, nu, u_x, theta, optional u_y).
+struct ProfileColumns {
+    std::vector<double> y, nu, u_x, u_y, theta;
+};
+ProfileColumns read_profile_columns(const fs::path& path) {
+    const auto t = core::read_csv(path);
+    ProfileColumns c;
+    c.y = t.col("y");
+    c.nu = t.col("nu");
+    c.u_x = t.col("u_x");
+    c.theta = t.col("theta");
+    if (t.has("u_y")) c.u_y = t.col("u_y");
+    return c;
+}
+
+void check_initial_domain(const hydro::FieldProfile& p, const std::string& source) {
+    for (std::size_t j = 0; j < p.y.size(); ++j) {
+        if (!(p.nu[j] > 0.0 && p.nu[j] < 0.82))
+            throw InputError(fmt::format("{}: the initial area fraction nu = {:.6g} at y = {} is "
+                                         "outside the kinetic model's range (0, 0.82)",
+                                         source, p.nu[j], p.y[j]));
+        if (!(p.theta[j] > 0.0))
+            throw InputError(fmt::format("{}: the initial temperature theta = {:.6g} at y = {} is "
+                                         "not positive",
+                                         source, p.theta[j], p.y[j]));
+    }
+}
+
+json summary_json(const hydro::HydroSummary& s, const hydro::HydroParameters& p) {
+    json j;
+    j["command"] = "hydro";
+    j["model"] = hydro::to_string(s.model);
+    j["integrator"] = hydro::to_string(s.integrator);
+    j["status"] = hydro::to_string(s.status);
+    j["message"] = s.message;
+    j["steps"] = s.steps;
+    j["wall_seconds"] = s.wall_seconds;
+    j["start_time"] = s.start_time;
+    j["end_time"] = s.end_time;
+    j["grid_points"] = p.grid.nodes();
+    j["grid_spacing"] = p.grid.spacing();
+    j["channel_width"] = p.grid.channel_width;
+    j["time_step"] = p.integrator.time_step;
+    j["restitution"] = p.physics.restitution;
+    j["roughness_phi"] = p.physics.wall.roughness;
+    j["hardness_Phi"] = p.physics.wall.hardness;
+    j["wall_prefactor"] = p.physics.wall.prefactor;
+    j["initial_mass"] = s.initial_mass;
+    j["mean_area_fraction"] = s.mean_area_fraction;
+    j["mass_drift"] = s.mass_drift;
+    j["nu_center"] = s.nu_center;
+    j["theta_center"] = s.theta_center;
+    j["nu_peak"] = s.nu_peak;
+    const auto& b = s.budget;
+    j["energy_budget"] = {
+        {"wall_work", b.wall_work},
+        {"wall_dissipation", b.wall_dissipation},
+        {"collisional_dissipation", b.collisional_dissipation},
+        {"slip_heating", b.slip_heating},
+        {"delta_internal", b.delta_internal},
+        {"delta_kinetic", b.delta_kinetic},
+        {"residual", b.residual()},
+        {"relative_residual", b.wall_work != 0.0 ? b.residual() / std::abs(b.wall_work) : 0.0}};
+    j["steady"] = s.steady;
+    j["residual_norm"] = s.residual_norm;
+    j["steady_tolerance"] = p.steady_tolerance;
+    j["stresses"] = {{"P_yy_mean", s.p_yy_mean},
+                     {"P_yy_spread", s.p_yy_spread},
+                     {"P_xy_mean", s.p_xy_mean},
+                     {"P_xy_spread", s.p_xy_spread}};
+    return j;
+}
+
+int run_hydro_command(const HydroOptions& o) {
+    if (!o.init_file.empty() && !o.init_dem.empty())
+        throw InputError("hydro: --init and --init-dem are mutually exclusive");
+    auto cfg = load_config(o.config, o.sets);
+
+    hydro::HydroParameters p;
+    p.model = parse_model(cfg, o.model.empty() ? cfg.get_string("hydro.model", "full") : o.model);
+    p.integrator.kind = parse_integrator(
+        cfg, o.integrator.empty() ? cfg.get_string("hydro.integrator", "rk4") : o.integrator);
+
+    const double width = cfg.get_double("system.channel_width", 180.0);
+    core::require_positive(cfg, "system.channel_width", width);
+    const double nu_bar = cfg.get_double("system.area_fraction", 0.121);
+    core::require_range(cfg, "system.area_fraction", nu_bar, 1e-6, 0.8);
+    const double h = cfg.get_double("hydro.grid_spacing", 1.0);
+    core::require_positive(cfg, "hydro.grid_spacing", h);
+    const long intervals = std::lround(width / h);
+    if (intervals < 4 || std::abs(intervals * h - width) > 1e-9 * width)
+        cfg.fail(
+            "hydro.grid_spacing",
+            fmt::format("must divide system.channel_width = {} into at least 4 intervals", width));
+    p.grid.channel_width = width;
+    p.grid.intervals = static_cast<int>(intervals);
+
+    p.physics.restitution = cfg.get_double("kinetic.restitution", 0.798);
+    core::require_range(cfg, "kinetic.restitution", p.physics.restitution, 0.0, 1.0);
+    p.physics.wall.roughness = cfg.get_double("hydro.roughness", 0.20);
+    core::require_nonnegative(cfg, "hydro.roughness", p.physics.wall.roughness);
+    p.physics.wall.hardness = cfg.get_double("hydro.hardness", 0.24);
+    core::require_nonnegative(cfg, "hydro.hardness", p.physics.wall.hardness);
+    p.physics.wall.prefactor = cfg.get_double("hydro.wall_prefactor", std::numbers::pi / 4.0);
+    core::require_positive(cfg, "hydro.wall_prefactor", p.physics.wall.prefactor);
+    p.physics.simplified_keeps_inelastic_gradients =
+        cfg.get_bool("hydro.simplified_keeps_inelastic_gradients", false);
+
+    p.integrator.time_step = cfg.get_double("hydro.time_step", 0.01);
+    core::require_positive(cfg, "hydro.time_step", p.integrator.time_step);
+    p.integrator.relative_tolerance = cfg.get_double("hydro.rtol", 1e-6);
+    core::require_positive(cfg, "hydro.rtol", p.integrator.relative_tolerance);
+    p.integrator.absolute_tolerance = cfg.get_double("hydro.atol", 1e-10);
+    core::require_positive(cfg, "hydro.atol", p.integrator.absolute_tolerance);
+
+    const double init_time = o.init_time ? *o.init_time : cfg.get_double("hydro.init_time", 20.0);
+    p.start_time = cfg.get_double("hydro.start_time", init_time);
+    p.output_times = cfg.get_double_array("hydro.output_times", {20.0, 60.0, 380.0});
+    bool any_output = false;
+    for (double t : p.output_times)
+        any_output = any_output || t >= p.start_time;
+    if (!any_output)
+        cfg.fail("hydro.output_times",
+                 fmt::format("no time at or after the start time {}", p.start_time));
+    p.report_interval = cfg.get_double("hydro.report_interval", 1.0);
+    core::require_positive(cfg, "hydro.report_interval", p.report_interval);
+    p.steady_tolerance = cfg.get_double("hydro.steady_tolerance", 1e-8);
+    core::require_positive(cfg, "hydro.steady_tolerance", p.steady_tolerance);
+    p.stop_when_steady = o.until_steady || cfg.get_bool("hydro.stop_when_steady", false);
+
+    const double perturbation = cfg.get_double("hydro.init_perturbation", 0.01);
+    const double theta0 = cfg.get_double("hydro.init_theta", 1.0);
+    core::require_positive(cfg, "hydro.init_theta", theta0);
+    const double shear0 = cfg.get_double("hydro.init_shear", 1.0);
+    const int even_degree = static_cast<int>(cfg.get_int("hydro.fit_even_degree", 6));
+    const int odd_degree = static_cast<int>(cfg.get_int("hydro.fit_odd_degree", 5));
+    if (even_degree < 0 || even_degree % 2 != 0)
+        cfg.fail("hydro.fit_even_degree", "must be an even number >= 0");
+    if (odd_degree < 1 || odd_degree % 2 != 1)
+        cfg.fail("hydro.fit_odd_degree", "must be an odd number >= 1");
+    cfg.check_all_used_in({"hydro"});
+
+    // Initial condition.
+    hydro::FieldProfile initial;
+    json init_info;
+    std::optional<hydro::DemProfileFit> fit;
+    if (!o.init_file.empty()) {
+        const auto c = read_profile_columns(o.init_file);
+        try {
+            initial = hydro::interpolate_profile(p.grid, c.y, c.nu, c.u_x, c.u_y, c.theta,
+                                                 std::max(1.0, h));
+        } catch (const std::invalid_argument& e) {
+            throw InputError(fmt::format("{}: {}", o.init_file, e.what()));
+        }
+        init_info = {{"kind", "profile"}, {"file", o.init_file}};
+        check_initial_domain(initial, o.init_file);
+    } else if (!o.init_dem.empty()) {
+        const fs::path file =
+            fs::path(o.init_dem) / "profiles" / ("t=" + time_label(init_time) + ".csv");
+        const auto c = read_profile_columns(file);
+        try {
+            fit = hydro::fit_dem_profile(c.y, c.nu, c.u_x, c.u_y, c.theta, width, even_degree,
+                                         odd_degree);
+        } catch (const std::invalid_argument& e) {
+            throw InputError(fmt::format("{}: {}", file.string(), e.what()));
+        }
+        initial = hydro::evaluate_fit(p.grid, *fit);
+        double dem_mass = 0.0;
+        for (std::size_t i = 1; i < c.y.size(); ++i)
+            dem_mass += 0.5 * (c.nu[i] + c.nu[i - 1]) * (c.y[i] - c.y[i - 1]);
+        init_info = {{"kind", "dem_fit"},
+                     {"file", file.string()},
+                     {"dem_time", init_time},
+                     {"dem_mean_area_fraction", dem_mass / (c.y.back() - c.y.front())},
+                     {"fit",
+                      {{"nu", fit_json(fit->nu)},
+                       {"u_x", fit_json(fit->u_x)},
+                       {"u_y", fit_json(fit->u_y)},
+                       {"theta", fit_json(fit->theta)}}}};
+        check_initial_domain(initial, file.string() + " (polynomial fit)");
+    } else {
+        initial = hydro::analytic_initial_profile(p.grid, nu_bar, perturbation, theta0, shear0);
+        init_info = {{"kind", "analytic"},
+                     {"area_fraction", nu_bar},
+                     {"perturbation", perturbation},
+                     {"theta", theta0},
+                     {"shear_fraction", shear0}};
+        check_initial_domain(initial, cfg.source() + " [hydro] analytic initial profile");
+    }
+
+    const fs::path out = o.out;
+    prepare_output_dir(out, cfg.canonical_text(), "hydro", o.force);
+    core::ensure_directory(out / "profiles");
+    if (fit) core::write_json_atomic(out / "init_fit.json", init_info);
+
+    core::CsvWriter history(out / "history.csv", {"t", "steps", "residual_norm"});
+    auto last_print = std::chrono::steady_clock::now();
+    const double t_last = *std::max_element(p.output_times.begin(), p.output_times.end());
+    auto on_profile = [&](const hydro::ProfileSnapshot& s) {
+        write_profile(out / "profiles" / ("t=" + time_label(s.time) + ".csv"), s);
+    };
+    auto on_progress = [&](double t, long steps, double residual) {
+        history.row({t, static_cast<double>(steps), residual});
+        const auto now = std::chrono::steady_clock::now();
+        if (!o.quiet && std::chrono::duration<double>(now - last_print).count() > 1.0) {
+            last_print = now;
+            std::fprintf(stderr, "\rhydro: t = %.1f / %.1f, %ld steps, residual %.2e   ", t, t_last,
+                         steps, residual);
+            std::fflush(stderr);
+        }
+    };
+    hydro::HydroResult result;
+    try {
+        result = hydro::run_hydro(p, initial, on_profile, on_progress);
+    } catch (const std::invalid_argument& e) {
+        throw InputError(fmt::format("{}: {}", cfg.source(), e.what()));
+    } catch (const std::domain_error& e) {
+        throw InputError(fmt::format("{}: {}", cfg.source(), e.what()));
+    }
+    history.close();
+    if (!o.quiet) std::fprintf(stderr, "\n");
+    const auto& s = result.summary;
+    json j = summary_json(s, p);
+    j["initial_condition"] = init_info;
+    j["profiles"] = json::array();
+    for (const auto& snap : result.profiles)
+        j["profiles"].push_back(time_label(snap.time));
+    j["config_hash"] = core::hash_hex(cfg.canonical_text());
+    j["version"] = GRANSHEAR_VERSION;
+    core::write_json_atomic(out / "summary.json", j);
+
+    if (s.status == hydro::RunStatus::unstable || s.status == hydro::RunStatus::failed) {
+        std::fprintf(stderr,
+                     "granshear hydro: %s\n(profiles written so far and summary.json are in %s)\n",
+                     s.message.c_str(), out.string().c_str());
+        return 3;
+    }
+    if (!o.quiet)
+        std::printf("hydro (%s, %s): t = %g -> %g in %ld steps, %.2f s; mass drift %.2e; "
+                    "nu(0) = %.4f, theta(0) = %.4g; energy budget residual %.2e of the wall "
+                    "work; %s (residual %.2e). Output in %s\n",
+                    hydro::to_string(s.model), hydro::to_string(s.integrator), s.start_time,
+                    s.end_time, s.steps, s.wall_seconds, s.mass_drift, s.nu_center, s.theta_center,
+                    s.budget.wall_work != 0.0 ? s.budget.residual() / std::abs(s.budget.wall_work)
+                                              : 0.0,
+                    s.steady ? "steady" : "not steady", s.residual_norm, out.string().c_str());
+    return 0;
+}
+
+Registrar reg(
+    "hydro",
+    "Integrate the 1D hydrodynamic equations with Johnson-Jackson walls (paper Section IV)",
+    [](CLI::App& sub) -> Runner {
+        auto o = std::make_shared<HydroOptions>();
+        sub.add_option("config", o->config, "TOML configuration (default configs/paper.toml)");
+        sub.add_option("--model", o->model,
+                       "full (hydro1-hydro3) or simplified (simple1-simple4 as corrected in "
+                       "docs/hydro.md); default hydro.model = \"full\"")
+            ->check(CLI::IsMember({"full", "simplified"}));
+        sub.add_option("--integrator", o->integrator,
+                       "rk4 (the paper's classical Runge-Kutta at hydro.time_step = 0.01; stops "
+                       "with exit code 3 when it turns unstable) or cvode (adaptive BDF, for "
+                       "stiff cases); default hydro.integrator = \"rk4\"")
+            ->check(CLI::IsMember({"rk4", "cvode"}));
+        auto* init = sub.add_option("--init", o->init_file,
+                                    "initial profile CSV with columns y, nu, u_x, theta (and "
+                                    "optionally u_y), interpolated linearly onto the grid");
+        auto* dem = sub.add_option(
+            "--init-dem", o->init_dem,
+            "DEM output directory: fit DIR/profiles/t=<init-time>.csv by even polynomials up to "
+            "y^6 (nu, theta) and odd ones up to y^5 (u_x, u_y), least squares; the "
+            "coefficients go to init_fit.json");
+        init->excludes(dem);
+        sub.add_option("--init-time", o->init_time,
+                       "time of the DEM profile for --init-dem and the start time of the run "
+                       "(default hydro.init_time = 20)");
+        sub.add_option("--out,-o", o->out, "output directory (default out/hydro)");
+        sub.add_option("--set", o->sets,
+                       "override a configuration key, e.g. --set hydro.roughness=0.3 "
+                       "(repeatable)");
+        sub.add_flag("--until-steady", o->until_steady,
+                     "stop at the first check (every hydro.report_interval) where the RMS of "
+                     "d(fields)/dt is below hydro.steady_tolerance");
+        sub.add_flag("--force", o->force,
+                     "overwrite an output directory written by another configuration");
+        sub.add_flag("--quiet,-q", o->quiet, "no progress line and no final line");
+        sub.footer(
+            "Without --init/--init-dem the initial state is analytic: nu = system.area_fraction "
+            "* (1 + hydro.init_perturbation cos(2 pi y / Delta)), theta = hydro.init_theta, "
+            "u_x = hydro.init_shear * 2 y / Delta, u_y = 0.\n"
+            "Keys read: system.channel_width (180), system.area_fraction (0.121), "
+            "kinetic.restitution (0.798), and in [hydro]: model, integrator, grid_spacing (1), "
+            "time_step (0.01), rtol (1e-6), atol (1e-10), roughness (phi, 0.20), hardness "
+            "(Phi, 0.24), wall_prefactor (pi/4 of eqs. 8.4, 8.7), "
+            "simplified_keeps_inelastic_gradients (false), init_time (20), start_time "
+            "(= init_time), output_times ([20, 60, 380]), report_interval (1), "
+            "steady_tolerance (1e-8), stop_when_steady (false), init_perturbation (0.01), "
+            "init_theta (1), init_shear (1), fit_even_degree (6), fit_odd_degree (5).\n"
+            "Outputs in DIR: profiles/t=<time>.csv (y, nu, u_x, u_y, theta, P_xy, P_yy, q_y "
+            "on the grid nodes, paper units), summary.json (model, integrator, status, steps, "
+            "wall_seconds, mass_drift, nu_center, theta_center, energy_budget, steady and "
+            "residual_norm, stresses), history.csv (t, steps, residual_norm), init_fit.json "
+            "(with --init-dem). Exit code 3 when the integrator failed or turned unstable "
+            "(what was written is kept).");
+        return [o] { return run_hydro_command(*o); };
+    });
+
+} // namespace
+} // namespace gs::cli
