@@ -1,7 +1,12 @@
 # Each physics/library module is a directory with its own CMakeLists.txt defining a
 # static library granshear_<module>. The order matters only for dependencies: core first.
 set(GRANSHEAR_MODULES core dem kinetic steady hydro fields collide analysis)
+# Developers may leave modules out of a build directory (work in progress elsewhere).
+set(GRANSHEAR_SKIP_MODULES "" CACHE STRING "modules (and their tests, cli/cmd_<m>.cpp) to leave out")
 foreach(m ${GRANSHEAR_MODULES})
+  if(m IN_LIST GRANSHEAR_SKIP_MODULES)
+    continue()
+  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${m}/CMakeLists.txt)
     add_subdirectory(${m})
   endif()
@@ -10,6 +15,9 @@ endforeach()
 # The one binary: every cli/*.cpp is compiled into it. A subcommand registers itself
 # (cli/registry.hpp), so adding a command means adding one file.
 file(GLOB GRANSHEAR_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+foreach(m ${GRANSHEAR_SKIP_MODULES})
+  list(FILTER GRANSHEAR_CLI_SOURCES EXCLUDE REGEX "cmd_${m}\\.cpp$")
+endforeach()
 add_executable(granshear ${GRANSHEAR_CLI_SOURCES})
 target_include_directories(granshear PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 set(_libs)

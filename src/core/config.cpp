@@ -208,7 +208,7 @@ void Config::check_all_used_in(const std::vector<std::string>& sections) const {
     }
     // A top-level section nobody knows about is a typo too.
     static const char* known[] = {"system", "particle", "contact", "wall", "init", "run",
-                                  "output", "kinetic", "steady", "hydro", "fields", "collide",
+                                  "output", "neighbor", "kinetic", "steady", "hydro", "fields", "collide",
                                   "reproduce", "checkpoint"};
     for (const auto& k : leaves) {
         auto top = k.substr(0, k.find('.'));

@@ -1,0 +1,67 @@
+#include "cli/dem_config.hpp"
+
+#include <omp.h>
+
+#include <fmt/format.h>
+
+namespace gs::cli {
+
+dem::DemParams dem_params_from_config(core::Config& cfg) {
+    dem::DemParams p;
+    auto& s = p.system;
+    s.n_particles = cfg.get_int("system.n_particles", s.n_particles);
+    s.channel_width = cfg.get_double("system.channel_width", s.channel_width);
+    s.area_fraction = cfg.get_double("system.area_fraction", s.area_fraction);
+    s.inertia = cfg.get_double("particle.inertia", s.inertia);
+
+    auto& c = p.contact;
+    c.mass = s.mass;
+    c.k_n = cfg.get_double("contact.k_n", c.k_n);
+    c.k_t = cfg.get_double("contact.k_t", c.k_t);
+    const auto eta_n = cfg.find_double("contact.eta_n");
+    const auto e_bar = cfg.find_double("contact.e_bar");
+    if (eta_n && e_bar)
+        cfg.fail("contact.e_bar", "give either contact.eta_n or contact.e_bar, not both");
+    if (e_bar) {
+        if (!(*e_bar > 0 && *e_bar <= 1)) cfg.fail("contact.e_bar", fmt::format("must lie in (0, 1] (got {})", *e_bar));
+        if (!(c.k_n > 0)) cfg.fail("contact.k_n", "must be positive");
+        c.eta_n = dem::eta_n_from_restitution(c.k_n, *e_bar, 2.0);
+    } else if (eta_n) {
+        c.eta_n = *eta_n;
+    }
+    c.eta_t = cfg.get_double("contact.eta_t", c.eta_t);
+    c.mu = cfg.get_double("contact.mu", c.mu);
+    c.tangential = cfg.get_bool("contact.tangential", c.tangential);
+    c.clamp_attractive = cfg.get_bool("contact.clamp_attractive", c.clamp_attractive);
+
+    auto& w = p.wall;
+    w.enabled = cfg.get_bool("wall.enabled", w.enabled);
+    w.disk_diameter = cfg.get_double("wall.disk_diameter", w.disk_diameter);
+    w.disk_spacing = cfg.get_double("wall.disk_spacing", w.disk_spacing);
+    w.speed = cfg.get_double("wall.speed", w.speed);
+    w.mass = cfg.get_double("wall.mass", w.mass);
+    w.relaxation_rate = cfg.get_double("wall.relaxation_rate", w.relaxation_rate);
+
+    p.init.theta = cfg.get_double("init.theta", p.init.theta);
+    p.init.shear_profile = cfg.get_bool("init.shear_profile", p.init.shear_profile);
+    p.init.max_attempts = cfg.get_int("init.max_attempts", p.init.max_attempts);
+    p.neighbor.skin = cfg.get_double("neighbor.skin", p.neighbor.skin);
+
+    p.dt = cfg.get_double("run.dt", p.dt);
+    const auto seed = cfg.get_int("run.seed", 1);
+    if (seed < 0) cfg.fail("run.seed", "must not be negative");
+    p.seed = static_cast<std::uint64_t>(seed);
+    const auto threads = cfg.get_int("run.threads", 0);
+    if (threads < 0 || threads > 1024) cfg.fail("run.threads", fmt::format("must lie in [0, 1024] (got {})", threads));
+    p.threads = threads == 0 ? omp_get_num_procs() : static_cast<int>(threads);
+
+    auto errors = dem::validate_and_derive(p);
+    if (!errors.empty()) {
+        const auto& e = errors.front();
+        const auto colon = e.find(':');
+        cfg.fail(e.substr(0, colon), e.substr(colon + 2));
+    }
+    return p;
+}
+
+} // namespace gs::cli

@@ -1,0 +1,57 @@
+#pragma once
+// Parameters of a DEM run of the sheared channel (paper Section II.B), in simulation units
+// (core/units.hpp).  Filled by the CLI from the configuration; validated by validate().
+#include "dem/contact/linear_spring_dashpot.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace gs::dem {
+
+struct WallParams {
+    bool enabled = true;          // false: periodic in y too (tests, equilibrium gas)
+    double disk_diameter = 1.0;   // fixed wall disks ("bumpy" wall), PAPER-NOTES 2
+    double disk_spacing = 1.0;    // requested centre spacing; adjusted so L_x / spacing is an integer
+    double speed = 1.0;           // |U/2|: top wall moves at +speed, bottom at -speed
+    double mass = 5.0e6;          // M_w in units of m
+    double relaxation_rate = 10.0; // gamma_w; the wall velocity relaxes at rate m gamma_w / M_w
+};
+
+struct SystemParams {
+    std::int64_t n_particles = 5000;
+    double channel_width = 180.0; // Delta: distance between the wall-disk centre lines
+    double area_fraction = 0.121; // nu_bar = N (pi sigma^2/4) / (L_x Delta)
+    double box_lx = 0;            // derived (or, without walls, L_x = L_y)
+    double box_ly = 0;            // = channel_width
+    double diameter = 1.0;
+    double mass = 1.0;
+    double inertia = 0.125;       // I = m sigma^2 / 8 (a disk)
+};
+
+struct InitParams {
+    double theta = 2.0;          // initial granular temperature theta = <|c - v|^2> (sim units)
+    bool shear_profile = false;  // add the linear profile u_x = 2 y / Delta (default: at rest)
+    std::int64_t max_attempts = 200; // random-insertion attempts per particle before giving up
+};
+
+struct NeighborParams {
+    double skin = 0.4; // Verlet skin in units of sigma
+};
+
+struct DemParams {
+    SystemParams system;
+    ContactParams contact;
+    WallParams wall;
+    InitParams init;
+    NeighborParams neighbor;
+    double dt = 4.0e-4;
+    std::uint64_t seed = 1;
+    int threads = 1;
+};
+
+// Fills the derived quantities (box size) and returns human-readable problems, each
+// starting with the configuration key it concerns ("contact.k_n: must be positive").
+std::vector<std::string> validate_and_derive(DemParams& p);
+
+} // namespace gs::dem

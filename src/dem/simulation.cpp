@@ -1,0 +1,490 @@
+#include "dem/simulation.hpp"
+
+#include "dem/rng.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace gs::dem {
+
+namespace {
+constexpr int kBottom = 0, kTop = 1;
+
+inline double wrap(double x, double l) {
+    x = std::fmod(x, l);
+    return x < 0 ? x + l : x;
+}
+} // namespace
+
+Simulation::Simulation(const DemParams& params) : p_(params) {
+    setup();
+    place_random();
+    reset_history();
+}
+
+Simulation::Simulation(const DemParams& params, const Particles& initial) : p_(params) {
+    setup();
+    s_.resize(initial.size());
+    s_.x = initial.x;
+    s_.y = initial.y;
+    s_.vx = initial.vx;
+    s_.vy = initial.vy;
+    s_.omega = initial.omega;
+    reset_history();
+}
+
+void Simulation::setup() {
+    auto errors = validate_and_derive(p_);
+    if (!errors.empty()) throw std::invalid_argument(errors.front());
+    box_.lx = p_.system.box_lx;
+    box_.ly = p_.system.box_ly;
+    box_.periodic_y = !p_.wall.enabled;
+    cutoff_ = p_.system.diameter + p_.neighbor.skin;
+    half_skin2_ = 0.25 * p_.neighbor.skin * p_.neighbor.skin;
+    if (p_.wall.enabled) {
+        n_wall_disks_ = std::max(1, static_cast<int>(std::lround(box_.lx / p_.wall.disk_spacing)));
+        wall_spacing_ = box_.lx / n_wall_disks_;
+        walls_[kBottom].y_line = -0.5 * box_.ly;
+        walls_[kTop].y_line = 0.5 * box_.ly;
+        walls_[kBottom].target_velocity = -p_.wall.speed;
+        walls_[kTop].target_velocity = p_.wall.speed;
+        // The walls start at +-U/2 (PAPER-NOTES 2: read literally, the wall relaxation time
+        // M_w / (m gamma_w) is far longer than the run).
+        for (auto& w : walls_) w.velocity = w.velocity_prev = w.target_velocity;
+        // Bottom row shifted by half a spacing: the two walls are not mirror images.
+        walls_[kBottom].offset = 0.5 * wall_spacing_;
+    }
+}
+
+void Simulation::place_random() {
+    const auto n = static_cast<std::size_t>(p_.system.n_particles);
+    s_.resize(n);
+    Rng rng(p_.seed);
+    const double d = p_.system.diameter;
+    const double lx = box_.lx, ly = box_.ly;
+    // Centres of mobile disks must not overlap the wall disks: |y| <= Delta/2 - (R + R_w).
+    const double ymax = p_.wall.enabled ? 0.5 * ly - 0.5 * (d + p_.wall.disk_diameter) : 0.5 * ly;
+    // Insertion grid with cells >= d: only the 3x3 neighbourhood can overlap.
+    const int gx = std::max(1, static_cast<int>(lx / d));
+    const int gy = std::max(1, static_cast<int>(ly / d));
+    const double cwx = lx / gx, cwy = ly / gy;
+    std::vector<std::vector<std::int32_t>> grid(static_cast<std::size_t>(gx) * gy);
+    auto cell = [&](double x, double y) {
+        int cx = std::clamp(static_cast<int>(x / cwx), 0, gx - 1);
+        int cy = std::clamp(static_cast<int>((y + 0.5 * ly) / cwy), 0, gy - 1);
+        return std::pair{cx, cy};
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+        bool placed = false;
+        for (std::int64_t attempt = 0; attempt < p_.init.max_attempts && !placed; ++attempt) {
+            const double x = rng.uniform() * lx;
+            const double y = p_.wall.enabled ? (2.0 * rng.uniform() - 1.0) * ymax
+                                             : (rng.uniform() - 0.5) * ly;
+            auto [cx, cy] = cell(x, y);
+            bool ok = true;
+            for (int oy = -1; oy <= 1 && ok; ++oy) {
+                int yy = cy + oy;
+                if (yy < 0 || yy >= gy) {
+                    if (p_.wall.enabled) continue;
+                    yy = (yy + gy) % gy;
+                }
+                for (int ox = -1; ox <= 1 && ok; ++ox) {
+                    const int xx = (cx + ox + gx) % gx;
+                    for (auto k : grid[static_cast<std::size_t>(yy) * gx + xx]) {
+                        double dx = x - s_.x[k], dy = y - s_.y[k];
+                        dx -= lx * std::round(dx / lx);
+                        if (!p_.wall.enabled) dy -= ly * std::round(dy / ly);
+                        if (dx * dx + dy * dy < d * d) {
+                            ok = false;
+                            break;
+                        }
+                    }
+                }
+            }
+            if (ok) {
+                s_.x[i] = x;
+                s_.y[i] = y;
+                grid[static_cast<std::size_t>(cy) * gx + cx].push_back(static_cast<std::int32_t>(i));
+                placed = true;
+            }
+        }
+        if (!placed)
+            throw std::invalid_argument(
+                "system.area_fraction: cannot place particle " + std::to_string(i) + " of " +
+                std::to_string(n) + " without overlap after " +
+                std::to_string(p_.init.max_attempts) +
+                " random attempts (area fraction too high for random insertion)");
+    }
+    // Maxwellian velocities: each component has variance theta/2 (theta = <|c - v|^2>),
+    // zero total momentum, then rescaled to the exact temperature.
+    const double sd = std::sqrt(0.5 * p_.init.theta);
+    double mx = 0, my = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        s_.vx[i] = sd * rng.normal();
+        s_.vy[i] = sd * rng.normal();
+        mx += s_.vx[i];
+        my += s_.vy[i];
+    }
+    mx /= static_cast<double>(n);
+    my /= static_cast<double>(n);
+    double sum2 = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        s_.vx[i] -= mx;
+        s_.vy[i] -= my;
+        sum2 += s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i];
+    }
+    if (n > 1 && sum2 > 0) {
+        const double scale = std::sqrt(p_.init.theta * static_cast<double>(n) / sum2);
+        for (std::size_t i = 0; i < n; ++i) {
+            s_.vx[i] *= scale;
+            s_.vy[i] *= scale;
+        }
+    }
+    if (p_.init.shear_profile && p_.wall.enabled)
+        for (std::size_t i = 0; i < n; ++i) s_.vx[i] += p_.wall.speed * s_.y[i] / (0.5 * ly);
+}
+
+void Simulation::reset_history() {
+    nl_ = NeighborList{};
+    wall_contacts_.clear();
+    rebuild();
+    first_step_ = true;
+    compute_forces();
+    const std::size_t n = s_.size();
+    for (std::size_t i = 0; i < n; ++i) {
+        s_.vx_prev[i] = s_.vx[i];
+        s_.vy_prev[i] = s_.vy[i];
+        s_.ax_prev[i] = s_.ax[i];
+        s_.ay_prev[i] = s_.ay[i];
+        s_.alpha_prev[i] = s_.alpha[i];
+    }
+    for (auto& w : walls_) {
+        w.velocity_prev = w.velocity;
+        w.accel_prev = w.accel;
+    }
+}
+
+double Simulation::min_image_x(double dx) const { return dx - box_.lx * std::round(dx / box_.lx); }
+
+void Simulation::rebuild() {
+    const std::size_t n = s_.size();
+    for (std::size_t i = 0; i < n; ++i) {
+        s_.x[i] = wrap(s_.x[i], box_.lx);
+        if (box_.periodic_y) s_.y[i] = wrap(s_.y[i] + 0.5 * box_.ly, box_.ly) - 0.5 * box_.ly;
+    }
+    x_build_ = s_.x;
+    y_build_ = s_.y;
+    nl_.build(s_.x, s_.y, box_, cutoff_);
+    near_wall_.clear();
+    if (p_.wall.enabled) {
+        const double reach = 0.5 * (p_.system.diameter + p_.wall.disk_diameter) + p_.neighbor.skin;
+        for (std::size_t i = 0; i < n; ++i)
+            if (std::fabs(s_.y[i]) > 0.5 * box_.ly - reach)
+                near_wall_.push_back(static_cast<std::int32_t>(i));
+    }
+    ++rebuilds_;
+}
+
+void Simulation::advance(std::int64_t steps) {
+    for (std::int64_t k = 0; k < steps; ++k) {
+        integrate();
+        ++step_;
+        compute_forces();
+    }
+}
+
+void Simulation::integrate() {
+    const double dt = p_.dt;
+    const double c1 = 1.5 * dt, c0 = 0.5 * dt;
+    const std::size_t n = s_.size();
+    double* __restrict x = s_.x.data();
+    double* __restrict y = s_.y.data();
+    double* __restrict vx = s_.vx.data();
+    double* __restrict vy = s_.vy.data();
+    double* __restrict om = s_.omega.data();
+    double* __restrict vxp = s_.vx_prev.data();
+    double* __restrict vyp = s_.vy_prev.data();
+    double* __restrict axp = s_.ax_prev.data();
+    double* __restrict ayp = s_.ay_prev.data();
+    double* __restrict alp = s_.alpha_prev.data();
+    const double* __restrict ax = s_.ax.data();
+    const double* __restrict ay = s_.ay.data();
+    const double* __restrict al = s_.alpha.data();
+    const double* __restrict xb = x_build_.data();
+    const double* __restrict yb = y_build_.data();
+    double maxd2 = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        // Adams-Bashforth 2: y_{n+1} = y_n + dt (3/2 f_n - 1/2 f_{n-1}).
+        x[i] += c1 * vx[i] - c0 * vxp[i];
+        y[i] += c1 * vy[i] - c0 * vyp[i];
+        vxp[i] = vx[i];
+        vyp[i] = vy[i];
+        vx[i] += c1 * ax[i] - c0 * axp[i];
+        vy[i] += c1 * ay[i] - c0 * ayp[i];
+        om[i] += c1 * al[i] - c0 * alp[i];
+        axp[i] = ax[i];
+        ayp[i] = ay[i];
+        alp[i] = al[i];
+        const double dx = x[i] - xb[i], dy = y[i] - yb[i];
+        maxd2 = std::max(maxd2, dx * dx + dy * dy);
+    }
+    for (auto& w : walls_) {
+        w.offset += c1 * w.velocity - c0 * w.velocity_prev;
+        w.offset = wrap(w.offset, box_.lx);
+        w.velocity_prev = w.velocity;
+        w.velocity += c1 * w.accel - c0 * w.accel_prev;
+        w.accel_prev = w.accel;
+    }
+    if (maxd2 > half_skin2_) rebuild();
+}
+
+void Simulation::compute_forces() {
+    const std::size_t n = s_.size();
+    std::fill(s_.ax.begin(), s_.ax.end(), 0.0);
+    std::fill(s_.ay.begin(), s_.ay.end(), 0.0);
+    std::fill(s_.alpha.begin(), s_.alpha.end(), 0.0);
+    (void)n;
+    power_now_[0] = power_now_[1] = power_now_[2] = 0;
+    wall_power_now_[0] = wall_power_now_[1] = 0;
+    spring_normal_ = spring_tangential_ = 0;
+    pair_forces();
+    if (p_.wall.enabled) wall_forces();
+    // Energy bookkeeping: trapezoidal rule between the previous force pass and this one.
+    const double dt = p_.dt;
+    if (!first_step_) {
+        en_.dissipated_normal += 0.5 * dt * (power_prev_[0] + power_now_[0]);
+        en_.dissipated_tangential += 0.5 * dt * (power_prev_[1] + power_now_[1]);
+        en_.tangential_work += 0.5 * dt * (power_prev_[2] + power_now_[2]);
+        for (int s = 0; s < 2; ++s)
+            en_.wall_work[s] += 0.5 * dt * (power_wall_prev_[s] + wall_power_now_[s]);
+    }
+    first_step_ = false;
+    for (int k = 0; k < 3; ++k) power_prev_[k] = power_now_[k];
+    power_wall_prev_[0] = wall_power_now_[0];
+    power_wall_prev_[1] = wall_power_now_[1];
+    // Wall equation of motion (x): M_w dc_W/dt = -m gamma_w (c_W - U/2) + F_ex.
+    if (p_.wall.enabled) {
+        wall_sums_.steps += 1;
+        for (int s = 0; s < 2; ++s) {
+            auto& w = walls_[s];
+            w.accel = (-p_.system.mass * p_.wall.relaxation_rate * (w.velocity - w.target_velocity) +
+                       w.force_x) /
+                      p_.wall.mass;
+            w.power = wall_power_now_[s];
+            wall_sums_.fx[s] += w.force_x;
+            wall_sums_.fy[s] += w.force_y;
+            wall_sums_.power[s] += w.power;
+        }
+    }
+}
+
+void Simulation::pair_forces() {
+    const ContactParams& cp = p_.contact;
+    const double d = p_.system.diameter, d2 = d * d;
+    const double inv_m = 1.0 / p_.system.mass, inv_i = 1.0 / p_.system.inertia;
+    const double dt = p_.dt;
+    const auto n = static_cast<std::int32_t>(s_.size());
+    const double* __restrict x = s_.x.data();
+    const double* __restrict y = s_.y.data();
+    const double* __restrict vx = s_.vx.data();
+    const double* __restrict vy = s_.vy.data();
+    const double* __restrict om = s_.omega.data();
+    double* __restrict ax = s_.ax.data();
+    double* __restrict ay = s_.ay.data();
+    double* __restrict al = s_.alpha.data();
+    const std::int32_t* __restrict start = nl_.start.data();
+    const std::int32_t* __restrict nj = nl_.j.data();
+    const double* __restrict sx = nl_.shift_x.data();
+    const double* __restrict sy = nl_.shift_y.data();
+    std::uint8_t* __restrict touching = nl_.touching.data();
+    double* __restrict stretch = nl_.stretch.data();
+    double* __restrict ctp = nl_.ct_prev.data();
+    double* __restrict pfn = nl_.fn.data();
+    double* __restrict pft = nl_.ft.data();
+    double pdn = 0, pdt = 0, pwt = 0, spring_n = 0, spring_t = 0;
+    for (std::int32_t i = 0; i < n; ++i) {
+        const double xi = x[i], yi = y[i];
+        for (std::int32_t q = start[i]; q < start[i + 1]; ++q) {
+            const std::int32_t k = nj[q];
+            const double dx = xi - x[k] + sx[q];
+            const double dy = yi - y[k] + sy[q];
+            const double r2 = dx * dx + dy * dy;
+            if (r2 >= d2) {
+                if (touching[q]) {
+                    touching[q] = 0;
+                    stretch[q] = 0;
+                }
+                continue;
+            }
+            const double r = std::sqrt(r2);
+            const double nx = dx / r, ny = dy / r; // n_ij from j to i
+            const double tx = -ny, ty = nx;        // t_ij
+            const double overlap = d - r;
+            // Lever arm: centre to contact point (mid-overlap), sigma/2 - overlap/2 = r/2.
+            // The paper writes sigma/2; the difference is O(overlap) ~ 1e-3 and with r/2 the
+            // pair's angular momentum is conserved exactly (docs/dem.md).
+            const double arm = 0.5 * r;
+            const double dvx = vx[i] - vx[k], dvy = vy[i] - vy[k];
+            const double v_n = dvx * nx + dvy * ny;
+            // c_ij . t_ij with c_ij = c_i - c_j + (sigma/2) n_ij x (w_i + w_j), PAPER-NOTES 2
+            const double c_t = dvx * tx + dvy * ty - arm * (om[i] + om[k]);
+            if (!touching[q]) { // new contact
+                touching[q] = 1;
+                stretch[q] = initial_tangential_stretch(overlap, v_n, c_t, dt);
+                ctp[q] = c_t; // AB2 history started with the current rate (Euler start)
+            }
+            const ContactOutcome o = linear_spring_dashpot(cp, overlap, v_n, c_t, stretch[q]);
+            const double fx = o.fn * nx + o.ft * tx, fy = o.fn * ny + o.ft * ty;
+            ax[i] += fx * inv_m;
+            ay[i] += fy * inv_m;
+            ax[k] -= fx * inv_m;
+            ay[k] -= fy * inv_m;
+            // Torque on both partners: -arm F_t (contact point at -arm n from i, +arm n from j).
+            const double torque = -arm * o.ft;
+            al[i] += torque * inv_i;
+            al[k] += torque * inv_i;
+            pfn[q] = o.fn;
+            pft[q] = o.ft;
+            pdn += o.power_normal_damping;
+            pdt += o.power_tangential_damping;
+            pwt += o.ft * c_t;
+            spring_n += normal_spring_energy(cp, overlap);
+            spring_t += tangential_spring_energy(cp, o.stretch);
+            // AB2 for the stretch, dw_t/dt = c_t, from the reset value.
+            stretch[q] = o.stretch + dt * (1.5 * c_t - 0.5 * ctp[q]);
+            ctp[q] = c_t;
+        }
+    }
+    power_now_[0] += pdn;
+    power_now_[1] += pdt;
+    power_now_[2] += pwt;
+    spring_normal_ += spring_n;
+    spring_tangential_ += spring_t;
+}
+
+void Simulation::wall_forces() {
+    const ContactParams& cp = p_.contact;
+    const double d = p_.system.diameter, radius = 0.5 * d;
+    const double rw = 0.5 * p_.wall.disk_diameter;
+    const double reach = radius + rw, reach2 = reach * reach;
+    const double inv_m = 1.0 / p_.system.mass, inv_i = 1.0 / p_.system.inertia;
+    const double dt = p_.dt;
+    const double lx = box_.lx;
+    const int nw = n_wall_disks_;
+    for (auto& w : walls_) w.force_x = w.force_y = 0;
+    wall_contacts_next_.clear();
+    std::size_t old = 0;
+    double pdn = 0, pdt = 0, pwt = 0, spring_n = 0, spring_t = 0;
+    for (const std::int32_t i : near_wall_) {
+        const double xi = s_.x[i], yi = s_.y[i];
+        for (int side = 0; side < 2; ++side) {
+            Wall& w = walls_[side];
+            const double dy = yi - w.y_line;
+            if (dy * dy >= reach2) continue;
+            double rel = std::fmod(xi - w.offset, lx);
+            if (rel < 0) rel += lx;
+            const int k0 = static_cast<int>(std::floor(rel / wall_spacing_));
+            int ks[4];
+            int nk = 0;
+            for (int o = -1; o <= 2; ++o) ks[nk++] = ((k0 + o) % nw + nw) % nw;
+            std::sort(ks, ks + nk);
+            for (int a = 0; a < nk; ++a) {
+                const int k = ks[a];
+                if (a > 0 && ks[a - 1] == k) continue;
+                double dx = xi - (w.offset + k * wall_spacing_);
+                dx -= lx * std::round(dx / lx);
+                const double r2 = dx * dx + dy * dy;
+                if (r2 >= reach2) continue;
+                const std::int64_t key = (static_cast<std::int64_t>(i) * 2 + side) * nw + k;
+                while (old < wall_contacts_.size() && wall_contacts_[old].key < key) ++old;
+                const double r = std::sqrt(r2);
+                const double nx = dx / r, ny = dy / r; // from the wall disk to the particle
+                const double tx = -ny, ty = nx;
+                const double dvx = s_.vx[i] - w.velocity, dvy = s_.vy[i];
+                const double v_n = dvx * nx + dvy * ny;
+                const double overlap = reach - r;
+                const double arm = radius - 0.5 * overlap; // centre to contact point
+                const double c_t = dvx * tx + dvy * ty - arm * s_.omega[i];
+                WallContact c{key, initial_tangential_stretch(overlap, v_n, c_t, dt), c_t, 0, 0, nx, ny};
+                if (old < wall_contacts_.size() && wall_contacts_[old].key == key) {
+                    c.stretch = wall_contacts_[old].stretch;
+                    c.ct_prev = wall_contacts_[old].ct_prev;
+                }
+                const ContactOutcome o = linear_spring_dashpot(cp, overlap, v_n, c_t, c.stretch);
+                const double fx = o.fn * nx + o.ft * tx, fy = o.fn * ny + o.ft * ty;
+                s_.ax[i] += fx * inv_m;
+                s_.ay[i] += fy * inv_m;
+                s_.alpha[i] += -arm * o.ft * inv_i;
+                w.force_x -= fx;
+                w.force_y -= fy;
+                wall_power_now_[side] += fx * w.velocity;
+                pdn += o.power_normal_damping;
+                pdt += o.power_tangential_damping;
+                pwt += o.ft * c_t;
+                spring_n += normal_spring_energy(cp, overlap);
+                spring_t += tangential_spring_energy(cp, o.stretch);
+                c.fn = o.fn;
+                c.ft = o.ft;
+                c.stretch = o.stretch + dt * (1.5 * c_t - 0.5 * c.ct_prev);
+                c.ct_prev = c_t;
+                wall_contacts_next_.push_back(c);
+            }
+        }
+    }
+    wall_contacts_.swap(wall_contacts_next_);
+    power_now_[0] += pdn;
+    power_now_[1] += pdt;
+    power_now_[2] += pwt;
+    spring_normal_ += spring_n;
+    spring_tangential_ += spring_t;
+}
+
+Energetics Simulation::energetics() const {
+    Energetics e = en_;
+    e.dissipated_sliding = -e.tangential_work - spring_tangential_ - e.dissipated_tangential;
+    return e;
+}
+
+KineticEnergy Simulation::kinetic_energy() const {
+    KineticEnergy e;
+    const std::size_t n = s_.size();
+    double t = 0, r = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        t += s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i];
+        r += s_.omega[i] * s_.omega[i];
+    }
+    e.translational = 0.5 * p_.system.mass * t;
+    e.rotational = 0.5 * p_.system.inertia * r;
+    return e;
+}
+
+WallSums Simulation::take_wall_sums() {
+    WallSums out = wall_sums_;
+    wall_sums_ = WallSums{};
+    return out;
+}
+
+std::vector<ContactRecord> Simulation::contacts() const {
+    std::vector<ContactRecord> out;
+    const auto n = static_cast<std::int32_t>(s_.size());
+    for (std::int32_t i = 0; i < n; ++i)
+        for (std::int32_t q = nl_.start[i]; q < nl_.start[i + 1]; ++q) {
+            if (!nl_.touching[q]) continue;
+            const std::int32_t k = nl_.j[q];
+            const double dx = s_.x[i] - s_.x[k] + nl_.shift_x[q];
+            const double dy = s_.y[i] - s_.y[k] + nl_.shift_y[q];
+            const double r = std::sqrt(dx * dx + dy * dy);
+            out.push_back({i, k, nl_.fn[q], nl_.ft[q], dx / r, dy / r, dx, dy});
+        }
+    for (const auto& c : wall_contacts_) {
+        const auto i = static_cast<std::int32_t>(c.key / (2 * n_wall_disks_));
+        const int side = static_cast<int>((c.key / n_wall_disks_) % 2);
+        const double r = 0.5 * (p_.system.diameter + p_.wall.disk_diameter);
+        out.push_back({i, side == kTop ? -2 : -1, c.fn, c.ft, c.nx, c.ny, c.nx * r, c.ny * r});
+    }
+    return out;
+}
+
+} // namespace gs::dem

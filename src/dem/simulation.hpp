@@ -1,0 +1,134 @@
+#pragma once
+// The DEM engine for the sheared channel (paper Section II): disks with the linear
+// spring-dashpot law (contact/linear_spring_dashpot.hpp), rotation, Adams-Bashforth 2 for
+// positions, velocities, spins and tangential stretches, periodic in x, bumpy walls of fixed
+// disks at y = +-Delta/2 driven at +-U/2 with the wall equation of motion.
+// No I/O: the CLI drives advance() and reads the observables.
+#include "dem/neighbor_list.hpp"
+#include "dem/params.hpp"
+#include "dem/particles.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace gs::dem {
+
+// A wall: a rigid row of disks at y = y_line moving in x.
+struct Wall {
+    double y_line = 0;     // centre line of the wall disks
+    double offset = 0;     // x of disk 0 (mod L_x)
+    double velocity = 0;   // c_W (x)
+    double velocity_prev = 0;
+    double accel = 0, accel_prev = 0; // dc_W/dt at steps n and n-1
+    double target_velocity = 0;       // +-U/2
+    double force_x = 0, force_y = 0;  // force of the gas on the wall at the last step (F_ex)
+    double power = 0;                 // power the wall gives to the gas at the last step
+};
+
+// History of one particle-wall-disk contact, keyed by (particle, wall, disk).
+struct WallContact {
+    std::int64_t key;
+    double stretch, ct_prev;
+    double fn, ft, nx, ny; // last force (on the particle) and normal
+};
+
+// Energy bookkeeping (docs/dem.md): powers integrated with the trapezoidal rule (second
+// order, like AB2).  The balance E_kin + E_spring - E(0) = W_wall - D holds up to the
+// integration error.
+struct Energetics {
+    double wall_work[2] = {0, 0};     // work done on the gas by the bottom [0] and top [1] walls
+    double dissipated_normal = 0;     // normal damping, integral of m eta_n v_n^2
+    double dissipated_tangential = 0; // tangential damping of sticking contacts, m eta_t c_t^2
+    // Coulomb sliding and the tangential spring energy lost when a contact opens: the rest of
+    // the tangential work, -W_t - E_spring,t - dissipated_tangential.
+    double dissipated_sliding = 0;
+    double tangential_work = 0;       // W_t: integral of sum F_t c_t over contacts
+    double dissipated() const { return dissipated_normal + dissipated_tangential + dissipated_sliding; }
+};
+
+// Sums of per-step wall observables since the last take_wall_sums().
+struct WallSums {
+    std::int64_t steps = 0;
+    double fx[2] = {0, 0}, fy[2] = {0, 0}, power[2] = {0, 0};
+};
+
+struct KineticEnergy {
+    double translational = 0, rotational = 0;
+    double total() const { return translational + rotational; }
+};
+
+// One contact for statistics and stresses: forces on i along n and t, n from j to i.
+struct ContactRecord {
+    std::int32_t i, j; // j < 0: wall disk (-1 bottom, -2 top)
+    double fn, ft, nx, ny;
+    double branch_x, branch_y; // x_i - x_j (minimum image; for a wall disk, from the disk centre)
+};
+
+class Simulation {
+  public:
+    // Random initial state from params (seeded).  Throws std::invalid_argument when the
+    // particles cannot be placed.
+    explicit Simulation(const DemParams& params);
+    // Given initial state (positions, velocities, spins; history arrays are reset).
+    Simulation(const DemParams& params, const Particles& initial);
+
+    void advance(std::int64_t steps);
+
+    double time() const { return static_cast<double>(step_) * p_.dt; }
+    std::int64_t step_count() const { return step_; }
+    const DemParams& params() const { return p_; }
+    const Box& box() const { return box_; }
+    const Particles& particles() const { return s_; }
+    Particles& mutable_particles() { return s_; } // tests only; call reset_history() after
+    const Wall& wall(int side) const { return walls_[side]; }
+    int wall_disk_count() const { return n_wall_disks_; }
+    double wall_disk_spacing() const { return wall_spacing_; }
+    Energetics energetics() const;
+    KineticEnergy kinetic_energy() const;
+    // Stored energy of all contact springs (normal + tangential) at the current step.
+    double spring_energy() const { return spring_normal_ + spring_tangential_; }
+    WallSums take_wall_sums();
+    std::int64_t rebuilds() const { return rebuilds_; }
+    const NeighborList& neighbor_list() const { return nl_; }
+    const std::vector<WallContact>& wall_contacts() const { return wall_contacts_; }
+    // The contacts of the current step (after advance()).
+    std::vector<ContactRecord> contacts() const;
+    // Recomputes forces for the current state without advancing (AB2 start); used after
+    // the state was changed from outside.
+    void reset_history();
+    // Minimum-image separation in x.
+    double min_image_x(double dx) const;
+
+  private:
+    void setup();
+    void compute_forces();
+    void pair_forces();
+    void wall_forces();
+    void integrate();
+    void rebuild();
+    void place_random();
+
+    DemParams p_;
+    Box box_;
+    Particles s_;
+    NeighborList nl_;
+    Wall walls_[2];
+    int n_wall_disks_ = 0;
+    double wall_spacing_ = 1.0;
+    std::vector<std::int32_t> near_wall_; // particles that may touch a wall before the next rebuild
+    std::vector<WallContact> wall_contacts_, wall_contacts_next_;
+    std::vector<double> x_build_, y_build_;
+    double cutoff_ = 0, half_skin2_ = 0;
+    std::int64_t step_ = 0, rebuilds_ = 0;
+    bool first_step_ = true;
+    Energetics en_;
+    WallSums wall_sums_;
+    // Powers at the previous and the current force pass: normal damping, tangential damping
+    // (sticking), tangential work rate sum F_t c_t.
+    double power_prev_[3] = {0, 0, 0}, power_now_[3] = {0, 0, 0};
+    double power_wall_prev_[2] = {0, 0};
+    double wall_power_now_[2] = {0, 0}; // power of each wall on the gas at this step
+    double spring_normal_ = 0, spring_tangential_ = 0; // stored contact energy at this step
+};
+
+} // namespace gs::dem

@@ -1,0 +1,90 @@
+// A disk against the bumpy wall: reflected, never through, the wall force is minus the
+// particle's momentum change, and friction never gives it energy in the wall's frame.
+#include "dem/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace gs;
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+dem::DemParams one_particle_channel() {
+    dem::DemParams p;
+    p.system.n_particles = 2; // the second particle is parked far away in the centre
+    p.system.channel_width = 20;
+    p.system.area_fraction = 2 * kPi / 4 / (20.0 * 20.0);
+    p.wall.speed = 1.0;
+    p.threads = 1;
+    return p;
+}
+
+struct Hit {
+    double e_in, e_out;      // kinetic energy in the wall frame (translation + rotation)
+    double dpx, dpy;         // momentum change of the particle
+    double impulse_x, impulse_y; // time integral of the force on the top wall
+    double y_max;
+};
+
+Hit hit_top_wall(double angle_deg, double speed, double x0) {
+    auto p = one_particle_channel();
+    dem::Particles s;
+    s.resize(2);
+    const double a = angle_deg * kPi / 180.0; // from the wall normal
+    const double top = 0.5 * p.system.channel_width;
+    s.x = {x0, 5.0};
+    s.y = {top - 1.0 - 0.01, 0.0};
+    const double uw = p.wall.speed; // wall frame: the top wall moves at +speed
+    s.vx = {uw + speed * std::sin(a), 0};
+    s.vy = {speed * std::cos(a), 0};
+    dem::Simulation sim(p, s);
+    const auto& q = sim.particles();
+    auto e_wall_frame = [&] {
+        const double vx = q.vx[0] - sim.wall(1).velocity;
+        return 0.5 * (vx * vx + q.vy[0] * q.vy[0]) + 0.5 * p.system.inertia * q.omega[0] * q.omega[0];
+    };
+    Hit h{};
+    h.e_in = e_wall_frame();
+    const double px0 = q.vx[0], py0 = q.vy[0];
+    h.y_max = q.y[0];
+    bool touched = false;
+    sim.take_wall_sums();
+    for (int k = 0; k < 4000; ++k) {
+        sim.advance(1);
+        h.y_max = std::max(h.y_max, q.y[0]);
+        const bool now = !sim.wall_contacts().empty();
+        touched = touched || now;
+        if (touched && !now && q.vy[0] < 0) break;
+    }
+    const auto ws = sim.take_wall_sums();
+    h.impulse_x = ws.fx[1] * p.dt;
+    h.impulse_y = ws.fy[1] * p.dt;
+    h.dpx = q.vx[0] - px0;
+    h.dpy = q.vy[0] - py0;
+    h.e_out = e_wall_frame();
+    EXPECT_TRUE(touched);
+    return h;
+}
+} // namespace
+
+TEST(Wall, ParticleIsReflectedAndWallForceIsMinusItsMomentumChange) {
+    for (double x0 : {3.0, 3.25, 3.5, 3.77}) { // on top of a wall disk and between two
+        const auto h = hit_top_wall(0.0, 2.0, x0);
+        EXPECT_LT(h.dpy, 0) << "x0 " << x0;
+        EXPECT_LT(h.y_max, 10.0 - 0.5) << "passed the wall line, x0 " << x0;
+        // The force is sampled at the steps where it acts: impulse = sum F dt (the AB2
+        // momentum change differs from it by O(dt) at contact start and end).
+        EXPECT_NEAR(h.impulse_x, -h.dpx, 1e-2 * std::fabs(h.dpy)) << "x0 " << x0;
+        EXPECT_NEAR(h.impulse_y, -h.dpy, 1e-2 * std::fabs(h.dpy)) << "x0 " << x0;
+    }
+}
+
+TEST(Wall, GrazingImpactNeverGainsEnergyInTheWallFrame) {
+    for (double ang = 60; ang < 89.5; ang += 1.0)
+        for (double x0 : {3.0, 3.3, 3.6}) {
+            const auto h = hit_top_wall(ang, 1.5, x0);
+            EXPECT_LE(h.e_out, h.e_in * (1 + 1e-9)) << "angle " << ang << " x0 " << x0;
+        }
+}
