@@ -31,7 +31,9 @@ struct DemOptions {
     bool quiet = false;
 };
 
-std::string time_label(double t) { return fmt::format("{:g}", t); }
+std::string time_label(double t) {
+    return fmt::format("{:g}", t);
+}
 
 void write_snapshot(const fs::path& path, const dem::Simulation& sim) {
     const auto& s = sim.particles();
@@ -55,7 +57,8 @@ int run_dem(const DemOptions& o) {
     auto snapshot_times = cfg.get_double_array("output.snapshot_times", {0, 20, 60, 380});
     for (double t : snapshot_times)
         if (t < 0) cfg.fail("output.snapshot_times", "times must not be negative");
-    cfg.check_all_used_in({"system", "particle", "contact", "wall", "init", "neighbor", "run", "output"});
+    cfg.check_all_used_in(
+        {"system", "particle", "contact", "wall", "init", "neighbor", "run", "output"});
 
     const fs::path out = o.out;
     prepare_output_dir(out, cfg.canonical_text(), "dem", o.force);
@@ -81,8 +84,8 @@ int run_dem(const DemOptions& o) {
 
     core::CsvWriter energy(out / "energy.csv",
                            {"t", "E_trans", "E_rot", "E_kin", "E_kin_paper", "E_spring",
-                            "W_wall_bottom", "W_wall_top", "D_normal", "D_tangential",
-                            "D_sliding", "balance_residual"});
+                            "W_wall_bottom", "W_wall_top", "D_normal", "D_tangential", "D_sliding",
+                            "balance_residual"});
     core::CsvWriter wall(out / "wall.csv",
                          {"t", "Fx_bottom", "Fy_bottom", "Fx_top", "Fy_top", "power_bottom",
                           "power_top", "c_wall_bottom", "c_wall_top"});
@@ -115,11 +118,13 @@ int run_dem(const DemOptions& o) {
         ++next_snap;
     }
     while (sim.step_count() < steps_total) {
-        std::int64_t target = std::min(steps_total, (sim.step_count() / energy_every + 1) * energy_every);
+        std::int64_t target =
+            std::min(steps_total, (sim.step_count() / energy_every + 1) * energy_every);
         if (next_snap < snapshot_steps.size()) target = std::min(target, snapshot_steps[next_snap]);
         const auto a0 = std::chrono::steady_clock::now();
         sim.advance(target - sim.step_count());
-        advance_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - a0).count();
+        advance_seconds +=
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - a0).count();
         if (sim.step_count() % energy_every == 0 || sim.step_count() == steps_total) {
             write_energy();
             write_wall();
@@ -155,7 +160,8 @@ int run_dem(const DemOptions& o) {
     j["dt"] = dt;
     j["wall_seconds"] = wall_seconds;
     j["advance_seconds"] = advance_seconds;
-    const double ps = static_cast<double>(sim.step_count()) * static_cast<double>(params.system.n_particles);
+    const double ps =
+        static_cast<double>(sim.step_count()) * static_cast<double>(params.system.n_particles);
     j["ns_per_particle_step"] = ps > 0 ? 1e9 * advance_seconds / ps : 0.0;
     j["threads"] = params.threads;
     j["seed"] = params.seed;
@@ -188,26 +194,25 @@ int run_dem(const DemOptions& o) {
     return 0;
 }
 
-Registrar reg("dem", "Run the DEM simulation of the sheared channel (paper Section II)",
-              [](CLI::App& sub) -> Runner {
-                  auto o = std::make_shared<DemOptions>();
-                  sub.add_option("config", o->config,
-                                 "TOML configuration (default configs/paper.toml)");
-                  sub.add_option("--out,-o", o->out, "output directory (default out/dem)");
-                  sub.add_option("--set", o->sets,
-                                 "override a configuration key, e.g. --set contact.mu=0 "
-                                 "(repeatable)");
-                  sub.add_flag("--force", o->force,
-                               "overwrite an output directory written by another configuration");
-                  sub.add_flag("--quiet,-q", o->quiet, "no progress line");
-                  sub.footer(
-                      "Outputs in DIR: energy.csv (t, kinetic energies, also in m U^2/2, stored "
-                      "spring energy, wall work, dissipation, balance residual), wall.csv "
-                      "(forces of the gas on each wall and wall power, averaged over each "
-                      "output interval), snapshots/t=<time>.csv (id,x,y,vx,vy,omega; load "
-                      "with numpy.loadtxt(f, delimiter=',', skiprows=1)), summary.json.");
-                  return [o] { return run_dem(*o); };
-              });
+Registrar
+    reg("dem", "Run the DEM simulation of the sheared channel (paper Section II)",
+        [](CLI::App& sub) -> Runner {
+            auto o = std::make_shared<DemOptions>();
+            sub.add_option("config", o->config, "TOML configuration (default configs/paper.toml)");
+            sub.add_option("--out,-o", o->out, "output directory (default out/dem)");
+            sub.add_option("--set", o->sets,
+                           "override a configuration key, e.g. --set contact.mu=0 "
+                           "(repeatable)");
+            sub.add_flag("--force", o->force,
+                         "overwrite an output directory written by another configuration");
+            sub.add_flag("--quiet,-q", o->quiet, "no progress line");
+            sub.footer("Outputs in DIR: energy.csv (t, kinetic energies, also in m U^2/2, stored "
+                       "spring energy, wall work, dissipation, balance residual), wall.csv "
+                       "(forces of the gas on each wall and wall power, averaged over each "
+                       "output interval), snapshots/t=<time>.csv (id,x,y,vx,vy,omega; load "
+                       "with numpy.loadtxt(f, delimiter=',', skiprows=1)), summary.json.");
+            return [o] { return run_dem(*o); };
+        });
 
 } // namespace
 } // namespace gs::cli

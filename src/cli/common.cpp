@@ -25,7 +25,8 @@ core::Config load_config(const std::string& path, const std::vector<std::string>
         if (!fs::exists(p)) p = (source_dir() / default_path).string();
     }
     auto cfg = core::Config::load(p);
-    for (const auto& s : sets) cfg.set_override(s);
+    for (const auto& s : sets)
+        cfg.set_override(s);
     return cfg;
 }
 

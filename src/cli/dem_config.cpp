@@ -23,7 +23,8 @@ dem::DemParams dem_params_from_config(core::Config& cfg) {
     if (eta_n && e_bar)
         cfg.fail("contact.e_bar", "give either contact.eta_n or contact.e_bar, not both");
     if (e_bar) {
-        if (!(*e_bar > 0 && *e_bar <= 1)) cfg.fail("contact.e_bar", fmt::format("must lie in (0, 1] (got {})", *e_bar));
+        if (!(*e_bar > 0 && *e_bar <= 1))
+            cfg.fail("contact.e_bar", fmt::format("must lie in (0, 1] (got {})", *e_bar));
         if (!(c.k_n > 0)) cfg.fail("contact.k_n", "must be positive");
         c.eta_n = dem::eta_n_from_restitution(c.k_n, *e_bar, 2.0);
     } else if (eta_n) {
@@ -52,7 +53,8 @@ dem::DemParams dem_params_from_config(core::Config& cfg) {
     if (seed < 0) cfg.fail("run.seed", "must not be negative");
     p.seed = static_cast<std::uint64_t>(seed);
     const auto threads = cfg.get_int("run.threads", 0);
-    if (threads < 0 || threads > 1024) cfg.fail("run.threads", fmt::format("must lie in [0, 1024] (got {})", threads));
+    if (threads < 0 || threads > 1024)
+        cfg.fail("run.threads", fmt::format("must lie in [0, 1024] (got {})", threads));
     p.threads = threads == 0 ? omp_get_num_procs() : static_cast<int>(threads);
 
     auto errors = dem::validate_and_derive(p);

@@ -15,16 +15,19 @@ std::vector<std::string> split_dotted(std::string_view key) {
     std::size_t start = 0;
     while (true) {
         auto dot = key.find('.', start);
-        parts.emplace_back(key.substr(start, dot == std::string_view::npos ? key.npos : dot - start));
+        parts.emplace_back(
+            key.substr(start, dot == std::string_view::npos ? key.npos : dot - start));
         if (dot == std::string_view::npos) break;
         start = dot + 1;
     }
     return parts;
 }
 
-void collect_leaves(const toml::table& t, const std::string& prefix, std::vector<std::string>& out) {
+void collect_leaves(const toml::table& t, const std::string& prefix,
+                    std::vector<std::string>& out) {
     for (auto&& [k, v] : t) {
-        std::string name = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+        std::string name =
+            prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
         if (const auto* sub = v.as_table())
             collect_leaves(*sub, name, out);
         else
@@ -34,13 +37,20 @@ void collect_leaves(const toml::table& t, const std::string& prefix, std::vector
 
 const char* type_name(const toml::node& n) {
     switch (n.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::table: return "a table";
-    default: return "a date/time";
+    case toml::node_type::string:
+        return "a string";
+    case toml::node_type::integer:
+        return "an integer";
+    case toml::node_type::floating_point:
+        return "a number";
+    case toml::node_type::boolean:
+        return "a boolean";
+    case toml::node_type::array:
+        return "an array";
+    case toml::node_type::table:
+        return "a table";
+    default:
+        return "a date/time";
     }
 }
 
@@ -72,7 +82,8 @@ void Config::set_override(std::string_view assignment) {
     if (eq == std::string_view::npos || eq == 0)
         throw InputError(fmt::format("--set '{}': expected KEY=VALUE", assignment));
     std::string key(assignment.substr(0, eq));
-    while (!key.empty() && key.back() == ' ') key.pop_back();
+    while (!key.empty() && key.back() == ' ')
+        key.pop_back();
     std::string value(assignment.substr(eq + 1));
     toml::table parsed;
     try {
@@ -109,9 +120,13 @@ const toml::node* Config::lookup(std::string_view key) const {
     return t->get(parts.back());
 }
 
-void Config::mark(std::string_view key) { used_.emplace(key); }
+void Config::mark(std::string_view key) {
+    used_.emplace(key);
+}
 
-bool Config::has(std::string_view key) const { return lookup(key) != nullptr; }
+bool Config::has(std::string_view key) const {
+    return lookup(key) != nullptr;
+}
 
 void Config::fail(std::string_view key, std::string_view reason) const {
     throw InputError(fmt::format("{}: key '{}': {}", source_, key, reason));
@@ -202,18 +217,20 @@ void Config::check_all_used_in(const std::vector<std::string>& sections) const {
     for (const auto& k : leaves) {
         auto top = k.substr(0, k.find('.'));
         bool in_scope = false;
-        for (const auto& s : sections) in_scope = in_scope || s == top;
+        for (const auto& s : sections)
+            in_scope = in_scope || s == top;
         if (in_scope && !used_.count(k))
             fail(k, "unknown key (misspelled, or not used by this command)");
     }
     // A top-level section nobody knows about is a typo too.
-    static const char* known[] = {"system", "particle", "contact", "wall", "init", "run",
-                                  "output", "neighbor", "kinetic", "steady", "hydro", "fields", "collide",
-                                  "reproduce", "checkpoint"};
+    static const char* known[] = {"system", "particle", "contact",  "wall",      "init",
+                                  "run",    "output",   "neighbor", "kinetic",   "steady",
+                                  "hydro",  "fields",   "collide",  "reproduce", "checkpoint"};
     for (const auto& k : leaves) {
         auto top = k.substr(0, k.find('.'));
         bool ok = false;
-        for (const char* s : known) ok = ok || top == s;
+        for (const char* s : known)
+            ok = ok || top == s;
         if (!ok) fail(k, "unknown section '" + top + "'");
     }
 }

@@ -18,14 +18,18 @@ void write_file_atomic(const fs::path& path, std::string_view text) {
     tmp += ".tmp";
     {
         std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out) throw InputError(fmt::format("{}: cannot write ({})", tmp.string(), std::strerror(errno)));
+        if (!out)
+            throw InputError(
+                fmt::format("{}: cannot write ({})", tmp.string(), std::strerror(errno)));
         out.write(text.data(), static_cast<std::streamsize>(text.size()));
         out.flush();
         if (!out) throw InputError(fmt::format("{}: write failed", tmp.string()));
     }
     std::error_code ec;
     fs::rename(tmp, path, ec);
-    if (ec) throw InputError(fmt::format("{}: cannot rename into place: {}", path.string(), ec.message()));
+    if (ec)
+        throw InputError(
+            fmt::format("{}: cannot rename into place: {}", path.string(), ec.message()));
 }
 
 void write_json_atomic(const fs::path& path, const nlohmann::json& j) {
@@ -50,7 +54,8 @@ CsvWriter::CsvWriter(const fs::path& path, const std::vector<std::string>& colum
     : path_(path), tmp_(path), ncols_(columns.size()) {
     tmp_ += ".tmp";
     f_ = std::fopen(tmp_.c_str(), "wb");
-    if (!f_) throw InputError(fmt::format("{}: cannot write ({})", tmp_.string(), std::strerror(errno)));
+    if (!f_)
+        throw InputError(fmt::format("{}: cannot write ({})", tmp_.string(), std::strerror(errno)));
     for (std::size_t i = 0; i < columns.size(); ++i)
         std::fprintf(f_, "%s%s", i ? "," : "", columns[i].c_str());
     std::fputc('\n', f_);
@@ -97,7 +102,9 @@ void CsvWriter::commit() {
     fs::copy_file(tmp_, staged, fs::copy_options::overwrite_existing, ec);
     if (ec) throw InputError(fmt::format("{}: cannot stage: {}", path_.string(), ec.message()));
     fs::rename(staged, path_, ec);
-    if (ec) throw InputError(fmt::format("{}: cannot rename into place: {}", path_.string(), ec.message()));
+    if (ec)
+        throw InputError(
+            fmt::format("{}: cannot rename into place: {}", path_.string(), ec.message()));
 }
 
 void CsvWriter::close() {
@@ -106,7 +113,9 @@ void CsvWriter::close() {
     f_ = nullptr;
     std::error_code ec;
     fs::rename(tmp_, path_, ec);
-    if (ec) throw InputError(fmt::format("{}: cannot rename into place: {}", path_.string(), ec.message()));
+    if (ec)
+        throw InputError(
+            fmt::format("{}: cannot rename into place: {}", path_.string(), ec.message()));
 }
 
 std::size_t CsvTable::index(std::string_view name) const {
@@ -123,8 +132,10 @@ bool CsvTable::has(std::string_view name) const {
 
 namespace {
 std::string_view trim(std::string_view s) {
-    while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
-    while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+    while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r'))
+        s.remove_prefix(1);
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+        s.remove_suffix(1);
     return s;
 }
 } // namespace
@@ -140,7 +151,8 @@ CsvTable parse_csv(std::string_view text, const std::string& source, std::size_t
         pos = nl == text.npos ? text.size() : nl + 1;
         ++lineno;
         if (line.size() > max_line)
-            throw InputError(fmt::format("{}:{}: line longer than {} bytes", source, lineno, max_line));
+            throw InputError(
+                fmt::format("{}:{}: line longer than {} bytes", source, lineno, max_line));
         line = trim(line);
         if (line.empty() || line.front() == '#') continue;
         std::vector<std::string_view> fields;
@@ -153,7 +165,9 @@ CsvTable parse_csv(std::string_view text, const std::string& source, std::size_t
         }
         if (!header) {
             for (auto f : fields) {
-                if (f.empty()) throw InputError(fmt::format("{}:{}: empty column name in header", source, lineno));
+                if (f.empty())
+                    throw InputError(
+                        fmt::format("{}:{}: empty column name in header", source, lineno));
                 for (unsigned char ch : f)
                     if (ch < 32 || ch > 126)
                         throw InputError(fmt::format("{}:{}: header is not text", source, lineno));
@@ -180,7 +194,8 @@ CsvTable parse_csv(std::string_view text, const std::string& source, std::size_t
         }
     }
     if (!header) throw InputError(fmt::format("{}: empty CSV file (no header)", source));
-    if (t.rows() == 0) throw InputError(fmt::format("{}: CSV file has a header but no data rows", source));
+    if (t.rows() == 0)
+        throw InputError(fmt::format("{}: CSV file has a header but no data rows", source));
     return t;
 }
 

@@ -58,7 +58,8 @@ struct CsvTable {
 // Throws InputError naming the file, line and reason (missing file, empty, ragged rows,
 // non-numeric or non-finite entries, lines longer than max_line).
 CsvTable read_csv(const std::filesystem::path& path, std::size_t max_line = 1 << 20);
-CsvTable parse_csv(std::string_view text, const std::string& source, std::size_t max_line = 1 << 20);
+CsvTable parse_csv(std::string_view text, const std::string& source,
+                   std::size_t max_line = 1 << 20);
 
 // "%.17g"-style shortest round-trip formatting used by all writers.
 std::string format_double(double v);

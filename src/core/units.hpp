@@ -14,7 +14,7 @@
 // Temperature: theta = T / (U^2/8) with T = <|c - v|^2>/2 (per unit mass), so
 // theta = <|c - v|^2> in simulation units.
 namespace gs::units {
-inline constexpr double shear_speed_U = 2.0;                              // U in sim units
+inline constexpr double shear_speed_U = 2.0;                                     // U in sim units
 inline constexpr double energy_unit_paper = 0.5 * shear_speed_U * shear_speed_U; // m U^2/2
 inline constexpr double pi = 3.14159265358979323846;
 } // namespace gs::units

@@ -14,8 +14,8 @@ inline double image_shift(double d, double l) {
 }
 } // namespace
 
-void NeighborList::build(const std::vector<double>& x, const std::vector<double>& y,
-                         const Box& box, double cutoff) {
+void NeighborList::build(const std::vector<double>& x, const std::vector<double>& y, const Box& box,
+                         double cutoff) {
     const auto n = static_cast<std::int32_t>(x.size());
     const double cut2 = cutoff * cutoff;
     const int ncx = static_cast<int>(std::floor(box.lx / cutoff));
@@ -42,7 +42,8 @@ void NeighborList::build(const std::vector<double>& x, const std::vector<double>
     if (ncx < 3 || ncy < 3) {
         // Tiny box: all pairs.
         for (std::int32_t i = 0; i < n; ++i) {
-            for (std::int32_t k = i + 1; k < n; ++k) consider(i, k);
+            for (std::int32_t k = i + 1; k < n; ++k)
+                consider(i, k);
             new_start_[i + 1] = static_cast<std::int32_t>(new_j_.size());
         }
     } else {
@@ -60,11 +61,13 @@ void NeighborList::build(const std::vector<double>& x, const std::vector<double>
             cell_of_[i] = c;
             ++cell_start_[c + 1];
         }
-        for (int c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
+        for (int c = 0; c < ncell; ++c)
+            cell_start_[c + 1] += cell_start_[c];
         cell_items_.resize(static_cast<std::size_t>(n));
         {
             std::vector<std::int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-            for (std::int32_t i = 0; i < n; ++i) cell_items_[fill[cell_of_[i]]++] = i;
+            for (std::int32_t i = 0; i < n; ++i)
+                cell_items_[fill[cell_of_[i]]++] = i;
         }
         for (std::int32_t i = 0; i < n; ++i) {
             const int c = cell_of_[i];
@@ -116,7 +119,8 @@ void NeighborList::build(const std::vector<double>& x, const std::vector<double>
         for (std::int32_t i = 0; i < n; ++i) {
             std::int32_t a = start[i], ae = start[i + 1];
             for (std::int32_t b = new_start_[i]; b < new_start_[i + 1] && a < ae; ++b) {
-                while (a < ae && j[a] < new_j_[b]) ++a;
+                while (a < ae && j[a] < new_j_[b])
+                    ++a;
                 if (a < ae && j[a] == new_j_[b]) {
                     nst[b] = stretch[a];
                     nct[b] = ct_prev[a];

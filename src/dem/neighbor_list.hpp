@@ -18,8 +18,8 @@ struct NeighborList {
     std::vector<std::int32_t> j;
     std::vector<double> shift_x, shift_y; // periodic image shift: x_i - x_j + shift = separation
     // Contact history of each pair.
-    std::vector<double> stretch;  // tangential spring stretch w_t
-    std::vector<double> ct_prev;  // tangential contact velocity at the previous step (AB2)
+    std::vector<double> stretch; // tangential spring stretch w_t
+    std::vector<double> ct_prev; // tangential contact velocity at the previous step (AB2)
     std::vector<std::uint8_t> touching;
     // Last evaluated forces of touching pairs (for statistics and stresses).
     std::vector<double> fn, ft;

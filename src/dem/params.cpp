@@ -9,48 +9,64 @@ std::vector<std::string> validate_and_derive(DemParams& p) {
     std::vector<std::string> err;
     auto& s = p.system;
     auto& c = p.contact;
-    if (s.n_particles < 2) err.push_back(fmt::format("system.n_particles: must be at least 2 (got {})", s.n_particles));
-    if (s.n_particles > 100000000) err.push_back("system.n_particles: more than 1e8 particles is not supported");
+    if (s.n_particles < 2)
+        err.push_back(
+            fmt::format("system.n_particles: must be at least 2 (got {})", s.n_particles));
+    if (s.n_particles > 100000000)
+        err.push_back("system.n_particles: more than 1e8 particles is not supported");
     if (!(s.area_fraction > 0 && s.area_fraction <= 0.9))
-        err.push_back(fmt::format("system.area_fraction: must lie in (0, 0.9] (got {})", s.area_fraction));
-    if (!(s.inertia > 0)) err.push_back(fmt::format("particle.inertia: must be positive (got {})", s.inertia));
+        err.push_back(
+            fmt::format("system.area_fraction: must lie in (0, 0.9] (got {})", s.area_fraction));
+    if (!(s.inertia > 0))
+        err.push_back(fmt::format("particle.inertia: must be positive (got {})", s.inertia));
     if (!(c.k_n > 0)) err.push_back(fmt::format("contact.k_n: must be positive (got {})", c.k_n));
     if (!(c.k_t > 0)) err.push_back(fmt::format("contact.k_t: must be positive (got {})", c.k_t));
-    if (!(c.eta_n >= 0)) err.push_back(fmt::format("contact.eta_n: must not be negative (got {})", c.eta_n));
-    if (!(c.eta_t >= 0)) err.push_back(fmt::format("contact.eta_t: must not be negative (got {})", c.eta_t));
+    if (!(c.eta_n >= 0))
+        err.push_back(fmt::format("contact.eta_n: must not be negative (got {})", c.eta_n));
+    if (!(c.eta_t >= 0))
+        err.push_back(fmt::format("contact.eta_t: must not be negative (got {})", c.eta_t));
     if (!(c.mu >= 0)) err.push_back(fmt::format("contact.mu: must not be negative (got {})", c.mu));
     if (c.k_n > 0 && !(2 * c.k_n > c.eta_n * c.eta_n))
         err.push_back(fmt::format("contact.eta_n: overdamped contact (eta_n^2 = {} >= 2 k_n = {})",
                                   c.eta_n * c.eta_n, 2 * c.k_n));
     if (!(p.dt > 0)) err.push_back(fmt::format("run.dt: must be positive (got {})", p.dt));
     if (err.empty()) {
-        const double tc = std::min(contact_duration(c, 2.0), p.wall.enabled ? contact_duration(c, 1.0) : 1e300);
+        const double tc =
+            std::min(contact_duration(c, 2.0), p.wall.enabled ? contact_duration(c, 1.0) : 1e300);
         if (p.dt > 0.1 * tc)
-            err.push_back(fmt::format("run.dt: {} is larger than a tenth of the contact duration ({:.4g})", p.dt, tc));
+            err.push_back(fmt::format(
+                "run.dt: {} is larger than a tenth of the contact duration ({:.4g})", p.dt, tc));
     }
     if (!(p.neighbor.skin > 0 && p.neighbor.skin <= 5))
         err.push_back(fmt::format("neighbor.skin: must lie in (0, 5] (got {})", p.neighbor.skin));
-    if (!(p.init.theta >= 0)) err.push_back(fmt::format("init.theta: must not be negative (got {})", p.init.theta));
+    if (!(p.init.theta >= 0))
+        err.push_back(fmt::format("init.theta: must not be negative (got {})", p.init.theta));
     if (p.init.max_attempts < 1) err.push_back("init.max_attempts: must be at least 1");
-    if (p.threads < 1) err.push_back(fmt::format("run.threads: must be at least 1 (got {})", p.threads));
+    if (p.threads < 1)
+        err.push_back(fmt::format("run.threads: must be at least 1 (got {})", p.threads));
     if (p.wall.enabled) {
         if (!(s.channel_width > 2 * s.diameter))
-            err.push_back(fmt::format("system.channel_width: must exceed 2 diameters (got {})", s.channel_width));
+            err.push_back(fmt::format("system.channel_width: must exceed 2 diameters (got {})",
+                                      s.channel_width));
         if (!(p.wall.disk_diameter > 0)) err.push_back("wall.disk_diameter: must be positive");
         if (!(p.wall.disk_spacing > 0)) err.push_back("wall.disk_spacing: must be positive");
         if (!(p.wall.mass > 0)) err.push_back("wall.mass: must be positive");
-        if (!(p.wall.relaxation_rate >= 0)) err.push_back("wall.relaxation_rate: must not be negative");
+        if (!(p.wall.relaxation_rate >= 0))
+            err.push_back("wall.relaxation_rate: must not be negative");
         if (!(std::isfinite(p.wall.speed))) err.push_back("wall.speed: must be finite");
     }
     if (!err.empty()) return err;
     const double pi = 3.14159265358979323846;
-    const double particle_area = static_cast<double>(s.n_particles) * pi * s.diameter * s.diameter / 4;
+    const double particle_area =
+        static_cast<double>(s.n_particles) * pi * s.diameter * s.diameter / 4;
     if (p.wall.enabled) {
         // nu_bar = N (pi sigma^2 / 4) / (L_x Delta)
         s.box_ly = s.channel_width;
         s.box_lx = particle_area / (s.area_fraction * s.channel_width);
         if (s.box_lx < 4 * std::max(p.wall.disk_spacing, s.diameter))
-            err.push_back(fmt::format("system.n_particles: channel length L_x = {:.3g} is shorter than 4 wall disks", s.box_lx));
+            err.push_back(fmt::format(
+                "system.n_particles: channel length L_x = {:.3g} is shorter than 4 wall disks",
+                s.box_lx));
     } else {
         s.box_lx = s.box_ly = std::sqrt(particle_area / s.area_fraction);
     }

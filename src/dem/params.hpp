@@ -10,11 +10,11 @@
 namespace gs::dem {
 
 struct WallParams {
-    bool enabled = true;          // false: periodic in y too (tests, equilibrium gas)
-    double disk_diameter = 1.0;   // fixed wall disks ("bumpy" wall), PAPER-NOTES 2
-    double disk_spacing = 1.0;    // requested centre spacing; adjusted so L_x / spacing is an integer
-    double speed = 1.0;           // |U/2|: top wall moves at +speed, bottom at -speed
-    double mass = 5.0e6;          // M_w in units of m
+    bool enabled = true;        // false: periodic in y too (tests, equilibrium gas)
+    double disk_diameter = 1.0; // fixed wall disks ("bumpy" wall), PAPER-NOTES 2
+    double disk_spacing = 1.0;  // requested centre spacing; adjusted so L_x / spacing is an integer
+    double speed = 1.0;         // |U/2|: top wall moves at +speed, bottom at -speed
+    double mass = 5.0e6;        // M_w in units of m
     double relaxation_rate = 10.0; // gamma_w; the wall velocity relaxes at rate m gamma_w / M_w
 };
 
@@ -26,12 +26,12 @@ struct SystemParams {
     double box_ly = 0;            // = channel_width
     double diameter = 1.0;
     double mass = 1.0;
-    double inertia = 0.125;       // I = m sigma^2 / 8 (a disk)
+    double inertia = 0.125; // I = m sigma^2 / 8 (a disk)
 };
 
 struct InitParams {
-    double theta = 2.0;          // initial granular temperature theta = <|c - v|^2> (sim units)
-    bool shear_profile = false;  // add the linear profile u_x = 2 y / Delta (default: at rest)
+    double theta = 2.0;              // initial granular temperature theta = <|c - v|^2> (sim units)
+    bool shear_profile = false;      // add the linear profile u_x = 2 y / Delta (default: at rest)
     std::int64_t max_attempts = 200; // random-insertion attempts per particle before giving up
 };
 

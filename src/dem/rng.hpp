@@ -9,7 +9,8 @@ namespace gs::dem {
 class Rng {
   public:
     explicit Rng(std::uint64_t seed) {
-        for (auto& s : s_) s = splitmix(seed);
+        for (auto& s : s_)
+            s = splitmix(seed);
     }
     std::uint64_t next() {
         const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
@@ -31,7 +32,8 @@ class Rng {
             return spare_;
         }
         double u1;
-        do u1 = uniform();
+        do
+            u1 = uniform();
         while (u1 <= 0.0);
         const double u2 = uniform();
         const double r = std::sqrt(-2.0 * std::log(u1));

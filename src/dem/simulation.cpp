@@ -52,7 +52,8 @@ void Simulation::setup() {
         walls_[kTop].target_velocity = p_.wall.speed;
         // The walls start at +-U/2 (PAPER-NOTES 2: read literally, the wall relaxation time
         // M_w / (m gamma_w) is far longer than the run).
-        for (auto& w : walls_) w.velocity = w.velocity_prev = w.target_velocity;
+        for (auto& w : walls_)
+            w.velocity = w.velocity_prev = w.target_velocity;
         // Bottom row shifted by half a spacing: the two walls are not mirror images.
         walls_[kBottom].offset = 0.5 * wall_spacing_;
     }
@@ -80,8 +81,8 @@ void Simulation::place_random() {
         bool placed = false;
         for (std::int64_t attempt = 0; attempt < p_.init.max_attempts && !placed; ++attempt) {
             const double x = rng.uniform() * lx;
-            const double y = p_.wall.enabled ? (2.0 * rng.uniform() - 1.0) * ymax
-                                             : (rng.uniform() - 0.5) * ly;
+            const double y =
+                p_.wall.enabled ? (2.0 * rng.uniform() - 1.0) * ymax : (rng.uniform() - 0.5) * ly;
             auto [cx, cy] = cell(x, y);
             bool ok = true;
             for (int oy = -1; oy <= 1 && ok; ++oy) {
@@ -106,7 +107,8 @@ void Simulation::place_random() {
             if (ok) {
                 s_.x[i] = x;
                 s_.y[i] = y;
-                grid[static_cast<std::size_t>(cy) * gx + cx].push_back(static_cast<std::int32_t>(i));
+                grid[static_cast<std::size_t>(cy) * gx + cx].push_back(
+                    static_cast<std::int32_t>(i));
                 placed = true;
             }
         }
@@ -143,7 +145,8 @@ void Simulation::place_random() {
         }
     }
     if (p_.init.shear_profile && p_.wall.enabled)
-        for (std::size_t i = 0; i < n; ++i) s_.vx[i] += p_.wall.speed * s_.y[i] / (0.5 * ly);
+        for (std::size_t i = 0; i < n; ++i)
+            s_.vx[i] += p_.wall.speed * s_.y[i] / (0.5 * ly);
 }
 
 void Simulation::reset_history() {
@@ -166,7 +169,9 @@ void Simulation::reset_history() {
     }
 }
 
-double Simulation::min_image_x(double dx) const { return dx - box_.lx * std::round(dx / box_.lx); }
+double Simulation::min_image_x(double dx) const {
+    return dx - box_.lx * std::round(dx / box_.lx);
+}
 
 void Simulation::rebuild() {
     const std::size_t n = s_.size();
@@ -261,7 +266,8 @@ void Simulation::compute_forces() {
             en_.wall_work[s] += 0.5 * dt * (power_wall_prev_[s] + wall_power_now_[s]);
     }
     first_step_ = false;
-    for (int k = 0; k < 3; ++k) power_prev_[k] = power_now_[k];
+    for (int k = 0; k < 3; ++k)
+        power_prev_[k] = power_now_[k];
     power_wall_prev_[0] = wall_power_now_[0];
     power_wall_prev_[1] = wall_power_now_[1];
     // Wall equation of motion (x): M_w dc_W/dt = -m gamma_w (c_W - U/2) + F_ex.
@@ -269,9 +275,10 @@ void Simulation::compute_forces() {
         wall_sums_.steps += 1;
         for (int s = 0; s < 2; ++s) {
             auto& w = walls_[s];
-            w.accel = (-p_.system.mass * p_.wall.relaxation_rate * (w.velocity - w.target_velocity) +
-                       w.force_x) /
-                      p_.wall.mass;
+            w.accel =
+                (-p_.system.mass * p_.wall.relaxation_rate * (w.velocity - w.target_velocity) +
+                 w.force_x) /
+                p_.wall.mass;
             w.power = wall_power_now_[s];
             wall_sums_.fx[s] += w.force_x;
             wall_sums_.fy[s] += w.force_y;
@@ -373,7 +380,8 @@ void Simulation::wall_forces() {
     const double dt = p_.dt;
     const double lx = box_.lx;
     const int nw = n_wall_disks_;
-    for (auto& w : walls_) w.force_x = w.force_y = 0;
+    for (auto& w : walls_)
+        w.force_x = w.force_y = 0;
     wall_contacts_next_.clear();
     std::size_t old = 0;
     double pdn = 0, pdt = 0, pwt = 0, spring_n = 0, spring_t = 0;
@@ -388,7 +396,8 @@ void Simulation::wall_forces() {
             const int k0 = static_cast<int>(std::floor(rel / wall_spacing_));
             int ks[4];
             int nk = 0;
-            for (int o = -1; o <= 2; ++o) ks[nk++] = ((k0 + o) % nw + nw) % nw;
+            for (int o = -1; o <= 2; ++o)
+                ks[nk++] = ((k0 + o) % nw + nw) % nw;
             std::sort(ks, ks + nk);
             for (int a = 0; a < nk; ++a) {
                 const int k = ks[a];
@@ -398,7 +407,8 @@ void Simulation::wall_forces() {
                 const double r2 = dx * dx + dy * dy;
                 if (r2 >= reach2) continue;
                 const std::int64_t key = (static_cast<std::int64_t>(i) * 2 + side) * nw + k;
-                while (old < wall_contacts_.size() && wall_contacts_[old].key < key) ++old;
+                while (old < wall_contacts_.size() && wall_contacts_[old].key < key)
+                    ++old;
                 const double r = std::sqrt(r2);
                 const double nx = dx / r, ny = dy / r; // from the wall disk to the particle
                 const double tx = -ny, ty = nx;
@@ -407,7 +417,8 @@ void Simulation::wall_forces() {
                 const double overlap = reach - r;
                 const double arm = radius - 0.5 * overlap; // centre to contact point
                 const double c_t = dvx * tx + dvy * ty - arm * s_.omega[i];
-                WallContact c{key, initial_tangential_stretch(overlap, v_n, c_t, dt), c_t, 0, 0, nx, ny};
+                WallContact c{key, initial_tangential_stretch(overlap, v_n, c_t, dt), c_t, 0, 0, nx,
+                              ny};
                 if (old < wall_contacts_.size() && wall_contacts_[old].key == key) {
                     c.stretch = wall_contacts_[old].stretch;
                     c.ct_prev = wall_contacts_[old].ct_prev;

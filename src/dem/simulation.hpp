@@ -15,9 +15,9 @@ namespace gs::dem {
 
 // A wall: a rigid row of disks at y = y_line moving in x.
 struct Wall {
-    double y_line = 0;     // centre line of the wall disks
-    double offset = 0;     // x of disk 0 (mod L_x)
-    double velocity = 0;   // c_W (x)
+    double y_line = 0;   // centre line of the wall disks
+    double offset = 0;   // x of disk 0 (mod L_x)
+    double velocity = 0; // c_W (x)
     double velocity_prev = 0;
     double accel = 0, accel_prev = 0; // dc_W/dt at steps n and n-1
     double target_velocity = 0;       // +-U/2
@@ -42,8 +42,10 @@ struct Energetics {
     // Coulomb sliding and the tangential spring energy lost when a contact opens: the rest of
     // the tangential work, -W_t - E_spring,t - dissipated_tangential.
     double dissipated_sliding = 0;
-    double tangential_work = 0;       // W_t: integral of sum F_t c_t over contacts
-    double dissipated() const { return dissipated_normal + dissipated_tangential + dissipated_sliding; }
+    double tangential_work = 0; // W_t: integral of sum F_t c_t over contacts
+    double dissipated() const {
+        return dissipated_normal + dissipated_tangential + dissipated_sliding;
+    }
 };
 
 // Sums of per-step wall observables since the last take_wall_sums().
@@ -127,7 +129,7 @@ class Simulation {
     // (sticking), tangential work rate sum F_t c_t.
     double power_prev_[3] = {0, 0, 0}, power_now_[3] = {0, 0, 0};
     double power_wall_prev_[2] = {0, 0};
-    double wall_power_now_[2] = {0, 0}; // power of each wall on the gas at this step
+    double wall_power_now_[2] = {0, 0};                // power of each wall on the gas at this step
     double spring_normal_ = 0, spring_tangential_ = 0; // stored contact energy at this step
 };
 

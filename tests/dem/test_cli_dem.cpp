@@ -21,13 +21,15 @@ Result run(const std::string& args) {
     FILE* f = popen(cmd.c_str(), "r");
     std::string out;
     char buf[4096];
-    while (std::fgets(buf, sizeof buf, f)) out += buf;
+    while (std::fgets(buf, sizeof buf, f))
+        out += buf;
     const int status = pclose(f);
     return {WEXITSTATUS(status), out};
 }
 const std::string kPaper = std::string(GRANSHEAR_SOURCE_DIR) + "/configs/paper.toml";
 fs::path tmpdir(const std::string& name) {
-    auto d = fs::temp_directory_path() / ("granshear_test_" + name + "_" + std::to_string(::getpid()));
+    auto d =
+        fs::temp_directory_path() / ("granshear_test_" + name + "_" + std::to_string(::getpid()));
     fs::remove_all(d);
     return d;
 }
@@ -39,13 +41,13 @@ TEST(CliDem, ConfigurationErrorsNameTheKeyAndExitWith2) {
     };
     const Case cases[] = {
         {"contact.k_n=-1", "contact.k_n"},
-        {"contact.k_nn=1", "contact.k_nn"},             // unknown key
-        {"contact.mu=\\\"a\\\"", "contact.mu"},          // wrong type
-        {"run.dt=0.01", "run.dt"},                      // > a tenth of the contact duration
+        {"contact.k_nn=1", "contact.k_nn"},     // unknown key
+        {"contact.mu=\\\"a\\\"", "contact.mu"}, // wrong type
+        {"run.dt=0.01", "run.dt"},              // > a tenth of the contact duration
         {"system.area_fraction=0.95", "system.area_fraction"},
         {"system.area_fraction=0.85", "system.area_fraction"}, // cannot be built by insertion
         {"run.threads=-2", "run.threads"},
-        {"contact.e_bar=0.85", "contact.e_bar"},         // both eta_n and e_bar
+        {"contact.e_bar=0.85", "contact.e_bar"}, // both eta_n and e_bar
         {"wall.disk_spacing=0", "wall.disk_spacing"},
         {"bogus.key=1", "bogus"},
     };
@@ -68,7 +70,8 @@ TEST(CliDem, ShortRunWritesItsOutputs) {
                        " --set run.t_end=0.2 --set system.n_particles=500 --set run.threads=1 "
                        "--set output.snapshot_times=[0,0.2] -q");
     ASSERT_EQ(r.code, 0) << r.output;
-    for (auto f : {"energy.csv", "wall.csv", "summary.json", "snapshots/t=0.csv", "snapshots/t=0.2.csv"})
+    for (auto f :
+         {"energy.csv", "wall.csv", "summary.json", "snapshots/t=0.csv", "snapshots/t=0.2.csv"})
         EXPECT_TRUE(fs::exists(out / f)) << f;
     std::ifstream in(out / "summary.json");
     std::stringstream ss;

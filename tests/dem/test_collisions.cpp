@@ -12,11 +12,11 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 struct Collision {
-    double e_measured;     // -(c'.n) / (c.n)
-    double beta_measured;  // -(c'.t) / (c.t) in the bisector frame
-    double duration;       // time with overlap > 0
+    double e_measured;    // -(c'.n) / (c.n)
+    double beta_measured; // -(c'.t) / (c.t) in the bisector frame
+    double duration;      // time with overlap > 0
     double spin_change[2];
-    double jn, jt;         // normal and tangential impulse on particle 0 (bisector frame)
+    double jn, jt; // normal and tangential impulse on particle 0 (bisector frame)
     double angmom_before, angmom_after;
 };
 
@@ -72,7 +72,7 @@ Collision collide(dem::DemParams p, double gamma, double speed = 2.0, double pha
     const double tx = -by, ty = bx;
     const double r = 0.5; // no overlap any more: the lever arm is sigma/2
     const double c1x = q.vx[0] - q.vx[1], c1y = q.vy[0] - q.vy[1];
-    const double ct0 = c0x * tx + c0y * ty;                              // no initial spin
+    const double ct0 = c0x * tx + c0y * ty;                                 // no initial spin
     const double ct1 = c1x * tx + c1y * ty - r * (q.omega[0] + q.omega[1]); // contact point
     out.e_measured = -(c1x * bx + c1y * by) / (c0x * bx + c0y * by);
     out.beta_measured = -ct1 / ct0;
@@ -114,8 +114,8 @@ double mean_e(const dem::DemParams& p, double gamma, double speed, double* worst
 
 TEST(Collision, HeadOnRestitutionAndDurationMatchTheDampedOscillator) {
     auto p = test::few_body_params(2);
-    const double e_analytic = std::exp(-kPi * p.contact.eta_n /
-                                       std::sqrt(2 * p.contact.k_n - p.contact.eta_n * p.contact.eta_n));
+    const double e_analytic = std::exp(
+        -kPi * p.contact.eta_n / std::sqrt(2 * p.contact.k_n - p.contact.eta_n * p.contact.eta_n));
     EXPECT_NEAR(e_analytic, 0.8853566, 1e-6);
     EXPECT_NEAR(dem::restitution_normal(p.contact), e_analytic, 1e-12);
     double worst = 0;
@@ -154,7 +154,8 @@ TEST(Collision, ObliqueStickingGivesWaltonsBeta0) {
     // the model's beta_0.
     for (double gdeg : {5.0, 10.0, 20.0}) {
         double sum = 0;
-        for (int k = 0; k < 8; ++k) sum += collide(p, gdeg * kPi / 180.0, 0.02, (k + 0.5) / 8).beta_measured;
+        for (int k = 0; k < 8; ++k)
+            sum += collide(p, gdeg * kPi / 180.0, 0.02, (k + 0.5) / 8).beta_measured;
         EXPECT_NEAR(sum / 8, beta0, 2e-3) << "gamma = " << gdeg;
     }
 }
@@ -173,7 +174,8 @@ TEST(Collision, FullySlidingSpinChangeIsThatOfADisk) {
     EXPECT_NEAR(c.spin_change[0], -r * jt / i, 1e-2 * std::fabs(r * jt / i));
     EXPECT_NEAR(c.spin_change[1], -r * jt / i, 1e-2 * std::fabs(r * jt / i));
     // Walton's sliding branch: beta = -1 + mu (1 + e) A cot gamma, A = 3 for a disk.
-    const double beta_walton = -1.0 + p.contact.mu * (1 + c.e_measured) * 3.0 / std::tan(70.0 * kPi / 180.0);
+    const double beta_walton =
+        -1.0 + p.contact.mu * (1 + c.e_measured) * 3.0 / std::tan(70.0 * kPi / 180.0);
     EXPECT_NEAR(c.beta_measured, beta_walton, 0.02);
     // The contact forces and torques (lever arm r/2) conserve the pair's angular momentum;
     // what remains is the AB2 integration error.

@@ -42,7 +42,8 @@ TEST(Conservation, MomentumIsConservedToRoundOffWithoutWalls) {
         p.contact.tangential = friction;
         dem::Simulation sim(p);
         // give the gas a net drift so that a conservation error cannot hide behind zero
-        for (auto& v : sim.mutable_particles().vx) v += 0.3;
+        for (auto& v : sim.mutable_particles().vx)
+            v += 0.3;
         sim.reset_history();
         const auto m0 = momentum(sim);
         sim.advance(5000);
@@ -89,7 +90,8 @@ TEST(Conservation, EnergyBookkeepingClosesAndConvergesAtSecondOrder) {
         const double e0 = sim.kinetic_energy().total() + sim.spring_energy();
         sim.advance(static_cast<std::int64_t>(std::llround(0.4 / dt)));
         const auto en = sim.energetics();
-        const double turned = std::fabs(en.wall_work[0]) + std::fabs(en.wall_work[1]) + en.dissipated();
+        const double turned =
+            std::fabs(en.wall_work[0]) + std::fabs(en.wall_work[1]) + en.dissipated();
         const double residual = sim.kinetic_energy().total() + sim.spring_energy() - e0 -
                                 (en.wall_work[0] + en.wall_work[1]) + en.dissipated();
         return std::pair{residual, turned};

@@ -1,7 +1,7 @@
 // The cell list + Verlet list against a brute-force O(N^2) reference (STYLE.md: a readable
 // reference path beside the fast one): same contacts, same forces.
-#include "two_body.hpp"
 #include "dem/rng.hpp"
+#include "two_body.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,8 @@ using namespace gs;
 
 namespace {
 
-using PairSet = std::set<std::tuple<int, int>>; // (i, j) with j < 0 for wall disks (-1 - 1000 k - side)
+using PairSet =
+    std::set<std::tuple<int, int>>; // (i, j) with j < 0 for wall disks (-1 - 1000 k - side)
 
 // Brute force: every pair and every wall disk, minimum image in x (and y without walls).
 PairSet brute_force_contacts(const dem::Simulation& sim) {
@@ -44,7 +45,8 @@ PairSet brute_force_contacts(const dem::Simulation& sim) {
 
 PairSet engine_contacts(const dem::Simulation& sim) {
     PairSet out;
-    for (const auto& c : sim.contacts()) out.insert({c.i, c.j});
+    for (const auto& c : sim.contacts())
+        out.insert({c.i, c.j});
     return out;
 }
 

@@ -22,8 +22,8 @@ dem::DemParams one_particle_channel() {
 }
 
 struct Hit {
-    double e_in, e_out;      // kinetic energy in the wall frame (translation + rotation)
-    double dpx, dpy;         // momentum change of the particle
+    double e_in, e_out;          // kinetic energy in the wall frame (translation + rotation)
+    double dpx, dpy;             // momentum change of the particle
     double impulse_x, impulse_y; // time integral of the force on the top wall
     double y_max;
 };
@@ -43,7 +43,8 @@ Hit hit_top_wall(double angle_deg, double speed, double x0) {
     const auto& q = sim.particles();
     auto e_wall_frame = [&] {
         const double vx = q.vx[0] - sim.wall(1).velocity;
-        return 0.5 * (vx * vx + q.vy[0] * q.vy[0]) + 0.5 * p.system.inertia * q.omega[0] * q.omega[0];
+        return 0.5 * (vx * vx + q.vy[0] * q.vy[0]) +
+               0.5 * p.system.inertia * q.omega[0] * q.omega[0];
     };
     Hit h{};
     h.e_in = e_wall_frame();

@@ -22,12 +22,12 @@
 namespace gs::dem {
 
 struct ContactParams {
-    double mass = 1.0;   // m: the force law is written per unit particle mass
-    double k_n = 1.2e4;  // normal stiffness (per unit mass)
-    double eta_n = 6.0;  // normal damping rate
-    double k_t = 3.0e3;  // tangential stiffness
-    double eta_t = 3.0;  // tangential damping rate
-    double mu = 0.2;     // Coulomb friction coefficient
+    double mass = 1.0;             // m: the force law is written per unit particle mass
+    double k_n = 1.2e4;            // normal stiffness (per unit mass)
+    double eta_n = 6.0;            // normal damping rate
+    double k_t = 3.0e3;            // tangential stiffness
+    double eta_t = 3.0;            // tangential damping rate
+    double mu = 0.2;               // Coulomb friction coefficient
     bool tangential = true;        // false: frictionless variant (F_t = 0)
     bool clamp_attractive = false; // true: F_n = max(F_n, 0) (no attraction before separation)
 };
@@ -70,8 +70,8 @@ inline double initial_tangential_stretch(double overlap, double v_n, double c_t,
 // Everything one contact evaluation gives: forces, updated history, and the rates the
 // energy bookkeeping needs.
 struct ContactOutcome {
-    double fn, ft;         // along n_ij and t_ij, on particle i
-    double stretch;        // stretch after the Coulomb reset
+    double fn, ft;                   // along n_ij and t_ij, on particle i
+    double stretch;                  // stretch after the Coulomb reset
     double power_normal_damping;     // m eta_n v_n^2 >= 0 (rate of dissipation)
     double power_tangential_damping; // m eta_t c_t^2 while sticking (0 while sliding)
     bool sliding;
@@ -108,7 +108,8 @@ inline double tangential_spring_energy(const ContactParams& p, double stretch) {
 // Closed forms of the binary collision for this law (docs/collisions.md).  reduced_mass_ratio
 // is m / m_reduced: 2 for two equal disks, 1 for a disk on an immovable wall disk.
 inline double normal_frequency(const ContactParams& p, double reduced_mass_ratio) {
-    const double w2 = reduced_mass_ratio * p.k_n - 0.25 * reduced_mass_ratio * reduced_mass_ratio * p.eta_n * p.eta_n;
+    const double w2 = reduced_mass_ratio * p.k_n -
+                      0.25 * reduced_mass_ratio * reduced_mass_ratio * p.eta_n * p.eta_n;
     return std::sqrt(w2);
 }
 // Contact duration pi / sqrt(2 k_n - eta_n^2) (for a pair), PAPER-NOTES 2 (half a period).
