@@ -1,0 +1,1 @@
+granshear_add_test(test_collide SOURCES test_collide.cpp LIBS granshear_collide granshear_dem granshear_core)

@@ -1,0 +1,69 @@
+// The collision laboratory against the closed forms of the model (docs/collisions.md).
+#include "collide/binary_collision.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace gs;
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kBis = static_cast<int>(collide::Frame::bisector);
+} // namespace
+
+TEST(Collide, ModelValuesForThePaperParameters) {
+    const dem::DemParams p; // the paper's contact parameters are the defaults
+    const auto m = collide::model_values(p);
+    EXPECT_NEAR(m.e_bar, 0.8853567, 1e-6); // PAPER-NOTES 2
+    EXPECT_NEAR(m.a_factor, 3.0, 1e-12);
+    EXPECT_NEAR(m.beta0, 0.7821, 1e-3); // PAPER-NOTES 2 (the paper prints 0.769235)
+    EXPECT_NEAR(m.walton_slope, 0.2 * (1 + m.e_bar) * 3, 1e-12);
+    EXPECT_NEAR(m.cot_gamma_c, (1 + m.beta0) / m.walton_slope, 1e-12);
+    // Walton's function is continuous at gamma_c
+    const double gc = std::atan(1.0 / m.cot_gamma_c);
+    EXPECT_NEAR(collide::walton_beta(m, gc * (1 - 1e-9)), collide::walton_beta(m, gc * (1 + 1e-9)),
+                1e-6);
+}
+
+TEST(Collide, StickingLimitGivesBeta0AndSlidingBranchFollowsWalton) {
+    dem::DemParams p;
+    const auto m = collide::model_values(p);
+    auto sticky = p;
+    sticky.contact.mu = 1e4;
+    const auto b0 = collide::pair_collision_averaged(sticky, 5 * kPi / 180, 0.02);
+    EXPECT_NEAR(b0.beta[kBis], m.beta0, 2e-3);
+    // Sliding branch, more than 5 degrees beyond gamma_c, at low impact speed (the frame
+    // does not matter there): within 0.02 of -1 + mu (1 + e) A cot gamma.
+    const double gc_deg = std::atan(1.0 / m.cot_gamma_c) * 180 / kPi;
+    for (double g = gc_deg + 6; g < 89; g += 8) {
+        const auto c = collide::pair_collision_averaged(p, g * kPi / 180, 0.02);
+        EXPECT_NEAR(c.beta[kBis], collide::walton_beta(m, g * kPi / 180), 0.02) << "gamma " << g;
+        EXPECT_TRUE(c.slid);
+    }
+}
+
+TEST(Collide, MeasurementsConvergeWhenDtIsHalved) {
+    dem::DemParams p;
+    auto half = p;
+    half.dt = 0.5 * p.dt;
+    auto sticky = p, sticky_half = half;
+    sticky.contact.mu = sticky_half.contact.mu = 1e4;
+    for (double g : {0.0, 50.0}) {
+        const auto a = collide::pair_collision_averaged(p, g * kPi / 180, 2.0, 16);
+        const auto b = collide::pair_collision_averaged(half, g * kPi / 180, 2.0, 16);
+        EXPECT_LT(std::fabs(a.e[kBis] - b.e[kBis]), 1e-3) << "gamma " << g;
+        if (g > 0) EXPECT_LT(std::fabs(a.beta[kBis] - b.beta[kBis]), 1e-3) << "gamma " << g;
+    }
+    const auto a = collide::pair_collision_averaged(sticky, 5 * kPi / 180, 0.02, 16);
+    const auto b = collide::pair_collision_averaged(sticky_half, 5 * kPi / 180, 0.02, 16);
+    EXPECT_LT(std::fabs(a.beta[kBis] - b.beta[kBis]), 1e-3);
+}
+
+TEST(Collide, WallDiskRestitutionUsesTheWallsReducedMass) {
+    dem::DemParams p;
+    const auto m = collide::model_values(p);
+    // The wall disk does not move: x'' + eta_n x' + k_n x = 0, a larger e than the pair's.
+    EXPECT_GT(m.e_wall, m.e_bar);
+    EXPECT_NEAR(collide::wall_restitution(p, 1.0), m.e_wall, 1e-3);
+}
