@@ -3,7 +3,7 @@ project(granshear VERSION 0.1.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
-set(CMAKE_CXX_EXTENSIONS OFF) # -std=c++20: no FMA contraction, so results are reproducible
+set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(GRANSHEAR_NATIVE "Compile for this machine's CPU (-march=native)" ON)
@@ -15,6 +15,9 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 add_compile_options(-Wall -Wextra)
+# No FMA contraction (g++ contracts by default even in ISO mode): results then do not depend
+# on how the compiler fuses a refactored loop, so optimisations can be checked bit for bit.
+add_compile_options(-ffp-contract=off)
 if(GRANSHEAR_NATIVE)
   add_compile_options(-march=native)
 endif()

@@ -154,6 +154,11 @@ void Simulation::reset_history() {
     wall_contacts_.clear();
     rebuild();
     first_step_ = true;
+    std::fill(s_.ax.begin(), s_.ax.end(), 0.0);
+    std::fill(s_.ay.begin(), s_.ay.end(), 0.0);
+    std::fill(s_.alpha.begin(), s_.alpha.end(), 0.0);
+    // Every particle takes the full AB2 path for the first steps.
+    last_forced_step_.assign(s_.size(), step_);
     compute_forces();
     const std::size_t n = s_.size();
     for (std::size_t i = 0; i < n; ++i) {
@@ -203,7 +208,7 @@ void Simulation::advance(std::int64_t steps) {
 void Simulation::integrate() {
     const double dt = p_.dt;
     const double c1 = 1.5 * dt, c0 = 0.5 * dt;
-    const std::size_t n = s_.size();
+    const auto n = static_cast<std::int32_t>(s_.size());
     double* __restrict x = s_.x.data();
     double* __restrict y = s_.y.data();
     double* __restrict vx = s_.vx.data();
@@ -214,26 +219,38 @@ void Simulation::integrate() {
     double* __restrict axp = s_.ax_prev.data();
     double* __restrict ayp = s_.ay_prev.data();
     double* __restrict alp = s_.alpha_prev.data();
-    const double* __restrict ax = s_.ax.data();
-    const double* __restrict ay = s_.ay.data();
-    const double* __restrict al = s_.alpha.data();
+    double* __restrict ax = s_.ax.data();
+    double* __restrict ay = s_.ay.data();
+    double* __restrict al = s_.alpha.data();
     const double* __restrict xb = x_build_.data();
     const double* __restrict yb = y_build_.data();
-    double maxd2 = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-        // Adams-Bashforth 2: y_{n+1} = y_n + dt (3/2 f_n - 1/2 f_{n-1}).
-        x[i] += c1 * vx[i] - c0 * vxp[i];
-        y[i] += c1 * vy[i] - c0 * vyp[i];
-        vxp[i] = vx[i];
-        vyp[i] = vy[i];
-        vx[i] += c1 * ax[i] - c0 * axp[i];
-        vy[i] += c1 * ay[i] - c0 * ayp[i];
-        om[i] += c1 * al[i] - c0 * alp[i];
-        axp[i] = ax[i];
-        ayp[i] = ay[i];
-        alp[i] = al[i];
+    const std::int64_t* __restrict forced = last_forced_step_.data();
+    // A particle without force at steps n, n-1 and n-2 ("in free flight") has a_n = a_{n-1}
+    // = 0 and v_{n-1} = v_n exactly, so the AB2 update reduces to x += c1 v - c0 v with
+    // every history array unchanged: the branch below is bit-identical to the full update
+    // and touches a third of the memory.
+    const std::int64_t quiet_before = step_ - 2;
+    bool exceeded = false;
+    for (std::int32_t i = 0; i < n; ++i) {
+        if (forced[i] < quiet_before) {
+            x[i] += c1 * vx[i] - c0 * vx[i];
+            y[i] += c1 * vy[i] - c0 * vy[i];
+        } else {
+            // Adams-Bashforth 2: y_{n+1} = y_n + dt (3/2 f_n - 1/2 f_{n-1}).
+            x[i] += c1 * vx[i] - c0 * vxp[i];
+            y[i] += c1 * vy[i] - c0 * vyp[i];
+            vxp[i] = vx[i];
+            vyp[i] = vy[i];
+            vx[i] += c1 * ax[i] - c0 * axp[i];
+            vy[i] += c1 * ay[i] - c0 * ayp[i];
+            om[i] += c1 * al[i] - c0 * alp[i];
+            axp[i] = ax[i];
+            ayp[i] = ay[i];
+            alp[i] = al[i];
+            ax[i] = ay[i] = al[i] = 0.0; // the force pass accumulates into zeroed arrays
+        }
         const double dx = x[i] - xb[i], dy = y[i] - yb[i];
-        maxd2 = std::max(maxd2, dx * dx + dy * dy);
+        exceeded |= dx * dx + dy * dy > half_skin2_;
     }
     for (auto& w : walls_) {
         w.offset += c1 * w.velocity - c0 * w.velocity_prev;
@@ -242,15 +259,11 @@ void Simulation::integrate() {
         w.velocity += c1 * w.accel - c0 * w.accel_prev;
         w.accel_prev = w.accel;
     }
-    if (maxd2 > half_skin2_) rebuild();
+    if (exceeded) rebuild();
 }
 
 void Simulation::compute_forces() {
-    const std::size_t n = s_.size();
-    std::fill(s_.ax.begin(), s_.ax.end(), 0.0);
-    std::fill(s_.ay.begin(), s_.ay.end(), 0.0);
-    std::fill(s_.alpha.begin(), s_.alpha.end(), 0.0);
-    (void)n;
+    // integrate() leaves ax, ay, alpha zeroed (free particles have zero force already).
     power_now_[0] = power_now_[1] = power_now_[2] = 0;
     wall_power_now_[0] = wall_power_now_[1] = 0;
     spring_normal_ = spring_tangential_ = 0;
@@ -310,6 +323,8 @@ void Simulation::pair_forces() {
     double* __restrict ctp = nl_.ct_prev.data();
     double* __restrict pfn = nl_.fn.data();
     double* __restrict pft = nl_.ft.data();
+    std::int64_t* __restrict forced = last_forced_step_.data();
+    const std::int64_t step = step_;
     double pdn = 0, pdt = 0, pwt = 0, spring_n = 0, spring_t = 0;
     for (std::int32_t i = 0; i < n; ++i) {
         const double xi = x[i], yi = y[i];
@@ -348,6 +363,7 @@ void Simulation::pair_forces() {
             ay[i] += fy * inv_m;
             ax[k] -= fx * inv_m;
             ay[k] -= fy * inv_m;
+            forced[i] = forced[k] = step;
             // Torque on both partners: -arm F_t (contact point at -arm n from i, +arm n from j).
             const double torque = -arm * o.ft;
             al[i] += torque * inv_i;
@@ -427,6 +443,7 @@ void Simulation::wall_forces() {
                 const double fx = o.fn * nx + o.ft * tx, fy = o.fn * ny + o.ft * ty;
                 s_.ax[i] += fx * inv_m;
                 s_.ay[i] += fy * inv_m;
+                last_forced_step_[i] = step_;
                 s_.alpha[i] += -arm * o.ft * inv_i;
                 w.force_x -= fx;
                 w.force_y -= fy;

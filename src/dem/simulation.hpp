@@ -120,6 +120,7 @@ class Simulation {
     std::vector<std::int32_t> near_wall_; // particles that may touch a wall before the next rebuild
     std::vector<WallContact> wall_contacts_, wall_contacts_next_;
     std::vector<double> x_build_, y_build_;
+    std::vector<std::int64_t> last_forced_step_; // last step at which a particle felt a force
     double cutoff_ = 0, half_skin2_ = 0;
     std::int64_t step_ = 0, rebuilds_ = 0;
     bool first_step_ = true;

@@ -1,0 +1,98 @@
+// DEM speed on the paper's system (N = 5000, Delta = 180, nu = 0.121), ns per particle-step.
+// States: "dilute" (the random initial gas, t < 5) and "clustered" (a late state: the
+// particle positions and velocities of a snapshot at t >= 200 from a paper run, given by
+// GRANSHEAR_LATE_SNAPSHOT, default out/paper-dem/snapshots/t=380.csv).
+// Usage: bench_dem [--benchmark_filter=...]; threads are the benchmark argument.
+#include "core/io.hpp"
+#include "dem/simulation.hpp"
+
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+using namespace gs;
+
+namespace {
+
+dem::DemParams paper(int threads) {
+    dem::DemParams p; // defaults are the paper's parameters
+    p.threads = threads;
+    return p;
+}
+
+dem::Simulation make_state(const std::string& state, int threads) {
+    auto p = paper(threads);
+    if (state == "dilute") {
+        dem::Simulation sim(p);
+        sim.advance(2500); // t = 1: collisions under way
+        return sim;
+    }
+    const char* env = std::getenv("GRANSHEAR_LATE_SNAPSHOT");
+    const std::string path = env ? env : "out/paper-dem/snapshots/t=380.csv";
+    auto t = core::read_csv(path);
+    dem::Particles s;
+    s.resize(t.rows());
+    s.x = t.col("x");
+    s.y = t.col("y");
+    s.vx = t.col("vx");
+    s.vy = t.col("vy");
+    s.omega = t.col("omega");
+    p.system.n_particles = static_cast<std::int64_t>(t.rows());
+    return dem::Simulation(p, s);
+}
+
+void run(benchmark::State& st, const std::string& state) {
+    const int threads = static_cast<int>(st.range(0));
+    omp_set_num_threads(threads);
+    std::unique_ptr<dem::Simulation> sim;
+    try {
+        sim = std::make_unique<dem::Simulation>(make_state(state, threads));
+    } catch (const std::exception& e) {
+        st.SkipWithError(e.what());
+        return;
+    }
+    const std::int64_t chunk = 500;
+    for (auto _ : st) sim->advance(chunk);
+    const double ps = static_cast<double>(st.iterations()) * chunk * static_cast<double>(sim->particles().size());
+    st.counters["ns_per_particle_step"] = benchmark::Counter(ps * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+    st.counters["N"] = static_cast<double>(sim->particles().size());
+    st.counters["threads"] = threads;
+    st.SetLabel(state);
+}
+
+// The unavoidable work: one pass that reads and writes the state arrays as the AB2
+// integrator must (x, y, vx, vy, omega and their AB2 history, the accelerations).
+void floor_pass(benchmark::State& st) {
+    const std::size_t n = 5000;
+    dem::Particles s;
+    s.resize(n);
+    for (std::size_t i = 0; i < n; ++i) s.vx[i] = 1e-3 * i;
+    const double c1 = 1.5e-4, c0 = 0.5e-4;
+    for (auto _ : st) {
+        for (std::size_t i = 0; i < n; ++i) {
+            s.x[i] += c1 * s.vx[i] - c0 * s.vx_prev[i];
+            s.y[i] += c1 * s.vy[i] - c0 * s.vy_prev[i];
+            s.vx_prev[i] = s.vx[i];
+            s.vy_prev[i] = s.vy[i];
+            s.vx[i] += c1 * s.ax[i] - c0 * s.ax_prev[i];
+            s.vy[i] += c1 * s.ay[i] - c0 * s.ay_prev[i];
+            s.omega[i] += c1 * s.alpha[i] - c0 * s.alpha_prev[i];
+            s.ax_prev[i] = s.ax[i];
+            s.ay_prev[i] = s.ay[i];
+            s.alpha_prev[i] = s.alpha[i];
+        }
+        benchmark::DoNotOptimize(s.x.data());
+        benchmark::ClobberMemory();
+    }
+    st.counters["ns_per_particle_step"] =
+        benchmark::Counter(static_cast<double>(st.iterations()) * n * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+} // namespace
+
+BENCHMARK_CAPTURE(run, dilute, std::string("dilute"))->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(run, clustered, std::string("clustered"))->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(floor_pass)->Unit(benchmark::kMicrosecond);
+BENCHMARK_MAIN();
