@@ -54,9 +54,12 @@ void run(benchmark::State& st, const std::string& state) {
         return;
     }
     const std::int64_t chunk = 500;
-    for (auto _ : st) sim->advance(chunk);
-    const double ps = static_cast<double>(st.iterations()) * chunk * static_cast<double>(sim->particles().size());
-    st.counters["ns_per_particle_step"] = benchmark::Counter(ps * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+    for (auto _ : st)
+        sim->advance(chunk);
+    const double ps =
+        static_cast<double>(st.iterations()) * chunk * static_cast<double>(sim->particles().size());
+    st.counters["ns_per_particle_step"] =
+        benchmark::Counter(ps * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
     st.counters["N"] = static_cast<double>(sim->particles().size());
     st.counters["threads"] = threads;
     st.SetLabel(state);
@@ -68,7 +71,8 @@ void floor_pass(benchmark::State& st) {
     const std::size_t n = 5000;
     dem::Particles s;
     s.resize(n);
-    for (std::size_t i = 0; i < n; ++i) s.vx[i] = 1e-3 * i;
+    for (std::size_t i = 0; i < n; ++i)
+        s.vx[i] = 1e-3 * i;
     const double c1 = 1.5e-4, c0 = 0.5e-4;
     for (auto _ : st) {
         for (std::size_t i = 0; i < n; ++i) {
@@ -87,12 +91,21 @@ void floor_pass(benchmark::State& st) {
         benchmark::ClobberMemory();
     }
     st.counters["ns_per_particle_step"] =
-        benchmark::Counter(static_cast<double>(st.iterations()) * n * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+        benchmark::Counter(static_cast<double>(st.iterations()) * n * 1e-9,
+                           benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 } // namespace
 
-BENCHMARK_CAPTURE(run, dilute, std::string("dilute"))->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(run, clustered, std::string("clustered"))->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(run, dilute, std::string("dilute"))
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(run, clustered, std::string("clustered"))
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(floor_pass)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

@@ -2,6 +2,8 @@
 
 #include "dem/rng.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -230,7 +232,11 @@ void Simulation::integrate() {
     // every history array unchanged: the branch below is bit-identical to the full update
     // and touches a third of the memory.
     const std::int64_t quiet_before = step_ - 2;
+    const double half_skin2 = half_skin2_;
     bool exceeded = false;
+#pragma omp parallel for schedule(static) reduction(||                                             \
+                                                    : exceeded)                                    \
+    num_threads(std::max(1, p_.threads))
     for (std::int32_t i = 0; i < n; ++i) {
         if (forced[i] < quiet_before) {
             x[i] += c1 * vx[i] - c0 * vx[i];
@@ -250,7 +256,7 @@ void Simulation::integrate() {
             ax[i] = ay[i] = al[i] = 0.0; // the force pass accumulates into zeroed arrays
         }
         const double dx = x[i] - xb[i], dy = y[i] - yb[i];
-        exceeded |= dx * dx + dy * dy > half_skin2_;
+        exceeded = exceeded || dx * dx + dy * dy > half_skin2;
     }
     for (auto& w : walls_) {
         w.offset += c1 * w.velocity - c0 * w.velocity_prev;
@@ -303,7 +309,6 @@ void Simulation::compute_forces() {
 void Simulation::pair_forces() {
     const ContactParams& cp = p_.contact;
     const double d = p_.system.diameter, d2 = d * d;
-    const double inv_m = 1.0 / p_.system.mass, inv_i = 1.0 / p_.system.inertia;
     const double dt = p_.dt;
     const auto n = static_cast<std::int32_t>(s_.size());
     const double* __restrict x = s_.x.data();
@@ -311,9 +316,6 @@ void Simulation::pair_forces() {
     const double* __restrict vx = s_.vx.data();
     const double* __restrict vy = s_.vy.data();
     const double* __restrict om = s_.omega.data();
-    double* __restrict ax = s_.ax.data();
-    double* __restrict ay = s_.ay.data();
-    double* __restrict al = s_.alpha.data();
     const std::int32_t* __restrict start = nl_.start.data();
     const std::int32_t* __restrict nj = nl_.j.data();
     const double* __restrict sx = nl_.shift_x.data();
@@ -323,63 +325,96 @@ void Simulation::pair_forces() {
     double* __restrict ctp = nl_.ct_prev.data();
     double* __restrict pfn = nl_.fn.data();
     double* __restrict pft = nl_.ft.data();
+    const int nthreads = std::max(1, p_.threads);
+    if (static_cast<int>(pair_records_.size()) != nthreads) pair_records_.assign(nthreads, {});
+
+        // Phase 1 (parallel over i, contiguous blocks): distance checks and the contact law.
+        // Everything written here belongs to one pair; the forces go to per-thread records.
+#pragma omp parallel num_threads(nthreads)
+    {
+        const int t = nthreads > 1 ? omp_get_thread_num() : 0;
+        auto& rec = pair_records_[t];
+        rec.clear();
+#pragma omp for schedule(static)
+        for (std::int32_t i = 0; i < n; ++i) {
+            const double xi = x[i], yi = y[i];
+            for (std::int32_t q = start[i]; q < start[i + 1]; ++q) {
+                const std::int32_t k = nj[q];
+                const double dx = xi - x[k] + sx[q];
+                const double dy = yi - y[k] + sy[q];
+                const double r2 = dx * dx + dy * dy;
+                if (r2 >= d2) {
+                    if (touching[q]) {
+                        touching[q] = 0;
+                        stretch[q] = 0;
+                    }
+                    continue;
+                }
+                const double r = std::sqrt(r2);
+                const double nx = dx / r, ny = dy / r; // n_ij from j to i
+                const double tx = -ny, ty = nx;        // t_ij
+                const double overlap = d - r;
+                // Lever arm: centre to contact point (mid-overlap), sigma/2 - overlap/2 = r/2.
+                // The paper writes sigma/2; the difference is O(overlap) ~ 1e-3 and with r/2
+                // the pair's angular momentum is conserved exactly (docs/dem.md).
+                const double arm = 0.5 * r;
+                const double dvx = vx[i] - vx[k], dvy = vy[i] - vy[k];
+                const double v_n = dvx * nx + dvy * ny;
+                // c_ij . t_ij with c_ij = c_i - c_j + (sigma/2) n_ij x (w_i + w_j), PAPER-NOTES 2
+                const double c_t = dvx * tx + dvy * ty - arm * (om[i] + om[k]);
+                if (!touching[q]) { // new contact
+                    touching[q] = 1;
+                    stretch[q] = initial_tangential_stretch(overlap, v_n, c_t, dt);
+                    ctp[q] = c_t; // AB2 history started with the current rate (Euler start)
+                }
+                const ContactOutcome o = linear_spring_dashpot(cp, overlap, v_n, c_t, stretch[q]);
+                PairRecord pr;
+                pr.i = i;
+                pr.k = k;
+                pr.fx = o.fn * nx + o.ft * tx;
+                pr.fy = o.fn * ny + o.ft * ty;
+                // Torque on both partners: -arm F_t (contact point at -arm n from i, +arm n
+                // from j).
+                pr.torque = -arm * o.ft;
+                pr.power_normal = o.power_normal_damping;
+                pr.power_tangential = o.power_tangential_damping;
+                pr.tangential_work_rate = o.ft * c_t;
+                pr.spring_normal = normal_spring_energy(cp, overlap);
+                pr.spring_tangential = tangential_spring_energy(cp, o.stretch);
+                rec.push_back(pr);
+                pfn[q] = o.fn;
+                pft[q] = o.ft;
+                // AB2 for the stretch, dw_t/dt = c_t, from the reset value.
+                stretch[q] = o.stretch + dt * (1.5 * c_t - 0.5 * ctp[q]);
+                ctp[q] = c_t;
+            }
+        }
+    }
+    // Phase 2 (serial, few contacts): apply the forces in pair order.  The threads' blocks
+    // are contiguous and ordered, so this order, and with it every sum, is the serial one:
+    // results do not depend on the thread count.
+    const double inv_m = 1.0 / p_.system.mass, inv_i = 1.0 / p_.system.inertia;
+    double* __restrict ax = s_.ax.data();
+    double* __restrict ay = s_.ay.data();
+    double* __restrict al = s_.alpha.data();
     std::int64_t* __restrict forced = last_forced_step_.data();
     const std::int64_t step = step_;
     double pdn = 0, pdt = 0, pwt = 0, spring_n = 0, spring_t = 0;
-    for (std::int32_t i = 0; i < n; ++i) {
-        const double xi = x[i], yi = y[i];
-        for (std::int32_t q = start[i]; q < start[i + 1]; ++q) {
-            const std::int32_t k = nj[q];
-            const double dx = xi - x[k] + sx[q];
-            const double dy = yi - y[k] + sy[q];
-            const double r2 = dx * dx + dy * dy;
-            if (r2 >= d2) {
-                if (touching[q]) {
-                    touching[q] = 0;
-                    stretch[q] = 0;
-                }
-                continue;
-            }
-            const double r = std::sqrt(r2);
-            const double nx = dx / r, ny = dy / r; // n_ij from j to i
-            const double tx = -ny, ty = nx;        // t_ij
-            const double overlap = d - r;
-            // Lever arm: centre to contact point (mid-overlap), sigma/2 - overlap/2 = r/2.
-            // The paper writes sigma/2; the difference is O(overlap) ~ 1e-3 and with r/2 the
-            // pair's angular momentum is conserved exactly (docs/dem.md).
-            const double arm = 0.5 * r;
-            const double dvx = vx[i] - vx[k], dvy = vy[i] - vy[k];
-            const double v_n = dvx * nx + dvy * ny;
-            // c_ij . t_ij with c_ij = c_i - c_j + (sigma/2) n_ij x (w_i + w_j), PAPER-NOTES 2
-            const double c_t = dvx * tx + dvy * ty - arm * (om[i] + om[k]);
-            if (!touching[q]) { // new contact
-                touching[q] = 1;
-                stretch[q] = initial_tangential_stretch(overlap, v_n, c_t, dt);
-                ctp[q] = c_t; // AB2 history started with the current rate (Euler start)
-            }
-            const ContactOutcome o = linear_spring_dashpot(cp, overlap, v_n, c_t, stretch[q]);
-            const double fx = o.fn * nx + o.ft * tx, fy = o.fn * ny + o.ft * ty;
-            ax[i] += fx * inv_m;
-            ay[i] += fy * inv_m;
-            ax[k] -= fx * inv_m;
-            ay[k] -= fy * inv_m;
-            forced[i] = forced[k] = step;
-            // Torque on both partners: -arm F_t (contact point at -arm n from i, +arm n from j).
-            const double torque = -arm * o.ft;
-            al[i] += torque * inv_i;
-            al[k] += torque * inv_i;
-            pfn[q] = o.fn;
-            pft[q] = o.ft;
-            pdn += o.power_normal_damping;
-            pdt += o.power_tangential_damping;
-            pwt += o.ft * c_t;
-            spring_n += normal_spring_energy(cp, overlap);
-            spring_t += tangential_spring_energy(cp, o.stretch);
-            // AB2 for the stretch, dw_t/dt = c_t, from the reset value.
-            stretch[q] = o.stretch + dt * (1.5 * c_t - 0.5 * ctp[q]);
-            ctp[q] = c_t;
+    for (const auto& rec : pair_records_)
+        for (const PairRecord& pr : rec) {
+            ax[pr.i] += pr.fx * inv_m;
+            ay[pr.i] += pr.fy * inv_m;
+            ax[pr.k] -= pr.fx * inv_m;
+            ay[pr.k] -= pr.fy * inv_m;
+            al[pr.i] += pr.torque * inv_i;
+            al[pr.k] += pr.torque * inv_i;
+            forced[pr.i] = forced[pr.k] = step;
+            pdn += pr.power_normal;
+            pdt += pr.power_tangential;
+            pwt += pr.tangential_work_rate;
+            spring_n += pr.spring_normal;
+            spring_t += pr.spring_tangential;
         }
-    }
     power_now_[0] += pdn;
     power_now_[1] += pdt;
     power_now_[2] += pwt;

@@ -66,6 +66,15 @@ struct ContactRecord {
     double branch_x, branch_y; // x_i - x_j (minimum image; for a wall disk, from the disk centre)
 };
 
+// One evaluated pair contact, as handed from the parallel contact pass to the serial
+// force accumulation.
+struct PairRecord {
+    std::int32_t i, k;
+    double fx, fy, torque;
+    double power_normal, power_tangential, tangential_work_rate;
+    double spring_normal, spring_tangential;
+};
+
 class Simulation {
   public:
     // Random initial state from params (seeded).  Throws std::invalid_argument when the
@@ -121,6 +130,7 @@ class Simulation {
     std::vector<WallContact> wall_contacts_, wall_contacts_next_;
     std::vector<double> x_build_, y_build_;
     std::vector<std::int64_t> last_forced_step_; // last step at which a particle felt a force
+    std::vector<std::vector<PairRecord>> pair_records_; // per thread, reused every step
     double cutoff_ = 0, half_skin2_ = 0;
     std::int64_t step_ = 0, rebuilds_ = 0;
     bool first_step_ = true;
