@@ -31,9 +31,12 @@ double radial_distribution_dilute_second_derivative(double nu) {
 }
 
 namespace {
-// Free volume D(nu) = sqrt(nu_c nu) - nu so that g_f = 1 / ((1 + e) D).
+// Free volume D(nu) = sqrt(nu_c nu) - nu so that g_f = 1 / ((1 + e) D), written as
+// sqrt(nu) (nu_c - nu) / (sqrt(nu_c) + sqrt(nu)): nu_c - nu is exact near nu_c (Sterbenz), so D
+// keeps full relative precision where g diverges.
 double free_volume(double nu) {
-    return std::sqrt(close_packing_fraction * nu) - nu;
+    const double s = std::sqrt(nu);
+    return s * (close_packing_fraction - nu) / (std::sqrt(close_packing_fraction) + s);
 }
 double free_volume_derivative(double nu) {
     return 0.5 * std::sqrt(close_packing_fraction / nu) - 1.0;

@@ -1,0 +1,4 @@
+add_library(granshear_steady STATIC steady_equation.cpp quadrature_solver.cpp shooting_solver.cpp
+                                    steady_solver.cpp)
+target_link_libraries(granshear_steady PUBLIC granshear_kinetic granshear_core
+                                       PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial fmt::fmt)

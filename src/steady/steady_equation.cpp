@@ -1,0 +1,43 @@
+#include "steady/steady_equation.hpp"
+
+#include "kinetic/jenkins_richman.hpp"
+
+#include <cmath>
+
+namespace gs::steady {
+
+double SteadyEquation::alpha(double nu) const {
+    return kinetic::jenkins_richman(nu, restitution).p;
+}
+
+// F of eq. (2nd-eq) with alpha = p(nu), r = (1+e)/2 (PAPER-NOTES 5, docs/steady.md):
+// (1/2 + r d(nu^2 g)/dnu) = d alpha / d nu.
+double SteadyEquation::diffusivity(double nu) const {
+    const auto c = kinetic::jenkins_richman(nu, restitution);
+    const auto d = kinetic::jenkins_richman_derivative(nu, restitution);
+    return (d.p * c.kappa / c.p - c.lambda) / (c.p * std::sqrt(c.p));
+}
+
+double SteadyEquation::heating_per_epsilon(double nu) const {
+    const auto c = kinetic::jenkins_richman(nu, restitution);
+    return 2.0 * std::sqrt(c.p) / c.eta;
+}
+
+double SteadyEquation::dissipation(double nu) const {
+    const auto c = kinetic::jenkins_richman(nu, restitution);
+    return (1.0 - restitution) * c.xi / (c.p * std::sqrt(c.p));
+}
+
+// G of eq. (2nd-eq), alpha = p(nu) (PAPER-NOTES 5).
+double SteadyEquation::source(double nu) const {
+    const auto c = kinetic::jenkins_richman(nu, restitution);
+    const double sa = std::sqrt(c.p);
+    return epsilon * 2.0 * sa / c.eta - (1.0 - restitution) * c.xi / (c.p * sa);
+}
+
+double uniform_shear_epsilon(double nu, double e) {
+    const auto c = kinetic::jenkins_richman(nu, e);
+    return (1.0 - e) * c.xi * c.eta / (2.0 * c.p * c.p);
+}
+
+} // namespace gs::steady
