@@ -381,6 +381,7 @@ void Simulation::pair_forces() {
                 pr.tangential_work_rate = o.ft * c_t;
                 pr.spring_normal = normal_spring_energy(cp, overlap);
                 pr.spring_tangential = tangential_spring_energy(cp, o.stretch);
+                pr.overlap = overlap;
                 rec.push_back(pr);
                 pfn[q] = o.fn;
                 pft[q] = o.ft;
@@ -402,6 +403,10 @@ void Simulation::pair_forces() {
     double pdn = 0, pdt = 0, pwt = 0, spring_n = 0, spring_t = 0;
     for (const auto& rec : pair_records_)
         for (const PairRecord& pr : rec) {
+            if (pr.overlap > max_overlap_) {
+                max_overlap_ = pr.overlap;
+                max_overlap_particle_ = pr.i;
+            }
             ax[pr.i] += pr.fx * inv_m;
             ay[pr.i] += pr.fy * inv_m;
             ax[pr.k] -= pr.fx * inv_m;
@@ -475,6 +480,10 @@ void Simulation::wall_forces() {
                     c.ct_prev = wall_contacts_[old].ct_prev;
                 }
                 const ContactOutcome o = linear_spring_dashpot(cp, overlap, v_n, c_t, c.stretch);
+                if (overlap > max_overlap_) {
+                    max_overlap_ = overlap;
+                    max_overlap_particle_ = i;
+                }
                 const double fx = o.fn * nx + o.ft * tx, fy = o.fn * ny + o.ft * ty;
                 s_.ax[i] += fx * inv_m;
                 s_.ay[i] += fy * inv_m;

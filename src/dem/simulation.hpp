@@ -73,6 +73,7 @@ struct PairRecord {
     double fx, fy, torque;
     double power_normal, power_tangential, tangential_work_rate;
     double spring_normal, spring_tangential;
+    double overlap;
 };
 
 class Simulation {
@@ -110,7 +111,29 @@ class Simulation {
     // Minimum-image separation in x.
     double min_image_x(double dx) const;
 
+    // Checkpoints (docs/dem.md): the complete state, contact history included, as bytes with
+    // a format version and a checksum.  A simulation restored from them continues
+    // bit-identically.  from_checkpoint throws std::invalid_argument with the reason for a
+    // truncated, corrupted, foreign or mismatched (other N) checkpoint.
+    static constexpr std::uint32_t kCheckpointVersion = 1;
+    std::vector<std::uint8_t> checkpoint() const;
+    static Simulation from_checkpoint(const DemParams& params,
+                                      const std::vector<std::uint8_t>& bytes);
+
+    // A blow-up check: NaN or infinite state, an overlap beyond `max_overlap` (fraction of the
+    // diameter), a particle outside the channel.  Empty when healthy, else a message naming
+    // the particle, the time and the likely cause.
+    std::string health_problem(double max_overlap) const;
+    // Largest overlap (and its particle) since the last clear_max_overlap().
+    double max_overlap() const { return max_overlap_; }
+    void clear_max_overlap() {
+        max_overlap_ = 0;
+        max_overlap_particle_ = -1;
+    }
+
   private:
+    struct RestoreTag {};
+    Simulation(const DemParams& params, RestoreTag);
     void setup();
     void compute_forces();
     void pair_forces();
@@ -142,6 +165,8 @@ class Simulation {
     double power_wall_prev_[2] = {0, 0};
     double wall_power_now_[2] = {0, 0};                // power of each wall on the gas at this step
     double spring_normal_ = 0, spring_tangential_ = 0; // stored contact energy at this step
+    double max_overlap_ = 0;
+    std::int32_t max_overlap_particle_ = -1;
 };
 
 } // namespace gs::dem

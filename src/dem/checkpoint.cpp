@@ -1,0 +1,234 @@
+// Checkpoints of the DEM state: magic, format version, payload size, FNV-1a checksum, payload.
+#include "dem/simulation.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+
+#include <fmt/format.h>
+
+namespace gs::dem {
+
+namespace {
+
+constexpr char kMagic[8] = {'G', 'S', 'H', 'C', 'K', 'P', 'T', '\0'};
+
+std::uint64_t fnv1a(const std::uint8_t* p, std::size_t n) {
+    std::uint64_t h = 1469598103934665603ull;
+    for (std::size_t i = 0; i < n; ++i) {
+        h ^= p[i];
+        h *= 1099511628211ull;
+    }
+    return h;
+}
+
+class Writer {
+  public:
+    template <class T>
+    void pod(const T& v) {
+        static_assert(std::is_trivially_copyable_v<T>);
+        const auto* b = reinterpret_cast<const std::uint8_t*>(&v);
+        out.insert(out.end(), b, b + sizeof(T));
+    }
+    template <class T>
+    void vec(const std::vector<T>& v) {
+        pod(static_cast<std::uint64_t>(v.size()));
+        const auto* b = reinterpret_cast<const std::uint8_t*>(v.data());
+        out.insert(out.end(), b, b + v.size() * sizeof(T));
+    }
+    std::vector<std::uint8_t> out;
+};
+
+class Reader {
+  public:
+    Reader(const std::uint8_t* p, std::size_t n) : p_(p), n_(n) {}
+    template <class T>
+    void pod(T& v) {
+        need(sizeof(T));
+        std::memcpy(&v, p_ + at_, sizeof(T));
+        at_ += sizeof(T);
+    }
+    template <class T>
+    void vec(std::vector<T>& v, std::uint64_t expect = UINT64_MAX) {
+        std::uint64_t n;
+        pod(n);
+        if (expect != UINT64_MAX && n != expect)
+            throw std::invalid_argument(
+                fmt::format("checkpoint: array of {} entries, expected {}", n, expect));
+        if (n > (n_ - at_) / sizeof(T))
+            throw std::invalid_argument("checkpoint: truncated (array runs past the end)");
+        v.resize(n);
+        std::memcpy(v.data(), p_ + at_, n * sizeof(T));
+        at_ += n * sizeof(T);
+    }
+    bool done() const { return at_ == n_; }
+
+  private:
+    void need(std::size_t k) {
+        if (k > n_ - at_) throw std::invalid_argument("checkpoint: truncated");
+    }
+    const std::uint8_t* p_;
+    std::size_t n_, at_ = 0;
+};
+
+} // namespace
+
+Simulation::Simulation(const DemParams& params, RestoreTag) : p_(params) {
+    setup();
+}
+
+std::vector<std::uint8_t> Simulation::checkpoint() const {
+    Writer w;
+    w.pod(static_cast<std::uint64_t>(s_.size()));
+    w.pod(step_);
+    w.pod(rebuilds_);
+    w.pod(static_cast<std::uint8_t>(first_step_));
+    for (const auto* v : {&s_.x, &s_.y, &s_.vx, &s_.vy, &s_.omega, &s_.vx_prev, &s_.vy_prev,
+                          &s_.ax_prev, &s_.ay_prev, &s_.alpha_prev, &s_.ax, &s_.ay, &s_.alpha})
+        w.vec(*v);
+    w.vec(nl_.start);
+    w.vec(nl_.j);
+    w.vec(nl_.shift_x);
+    w.vec(nl_.shift_y);
+    w.vec(nl_.stretch);
+    w.vec(nl_.ct_prev);
+    w.vec(nl_.touching);
+    w.vec(nl_.fn);
+    w.vec(nl_.ft);
+    w.pod(walls_[0]);
+    w.pod(walls_[1]);
+    w.vec(near_wall_);
+    w.vec(wall_contacts_);
+    w.vec(x_build_);
+    w.vec(y_build_);
+    w.vec(last_forced_step_);
+    w.pod(en_);
+    w.pod(wall_sums_);
+    w.pod(power_prev_);
+    w.pod(power_now_);
+    w.pod(power_wall_prev_);
+    w.pod(wall_power_now_);
+    w.pod(spring_normal_);
+    w.pod(spring_tangential_);
+    w.pod(max_overlap_);
+    w.pod(max_overlap_particle_);
+
+    std::vector<std::uint8_t> out(kMagic, kMagic + 8);
+    Writer h;
+    h.pod(kCheckpointVersion);
+    h.pod(static_cast<std::uint64_t>(w.out.size()));
+    h.pod(fnv1a(w.out.data(), w.out.size()));
+    out.insert(out.end(), h.out.begin(), h.out.end());
+    out.insert(out.end(), w.out.begin(), w.out.end());
+    return out;
+}
+
+Simulation Simulation::from_checkpoint(const DemParams& params,
+                                       const std::vector<std::uint8_t>& bytes) {
+    constexpr std::size_t header = 8 + 4 + 8 + 8;
+    if (bytes.size() < header || std::memcmp(bytes.data(), kMagic, 8) != 0)
+        throw std::invalid_argument("not a granshear checkpoint (bad magic)");
+    Reader hr(bytes.data() + 8, header - 8);
+    std::uint32_t version;
+    std::uint64_t size, sum;
+    hr.pod(version);
+    hr.pod(size);
+    hr.pod(sum);
+    if (version != kCheckpointVersion)
+        throw std::invalid_argument(fmt::format(
+            "checkpoint format version {} (this build reads {})", version, kCheckpointVersion));
+    if (size != bytes.size() - header)
+        throw std::invalid_argument(
+            fmt::format("checkpoint truncated or padded: payload {} bytes, header says {}",
+                        bytes.size() - header, size));
+    if (fnv1a(bytes.data() + header, size) != sum)
+        throw std::invalid_argument("checkpoint corrupted (checksum mismatch)");
+
+    Simulation sim(params, RestoreTag{});
+    Reader r(bytes.data() + header, size);
+    std::uint64_t n;
+    r.pod(n);
+    if (static_cast<std::int64_t>(n) != params.system.n_particles)
+        throw std::invalid_argument(fmt::format(
+            "checkpoint holds {} particles, the configuration {}", n, params.system.n_particles));
+    r.pod(sim.step_);
+    r.pod(sim.rebuilds_);
+    std::uint8_t first;
+    r.pod(first);
+    sim.first_step_ = first != 0;
+    auto& s = sim.s_;
+    for (auto* v : {&s.x, &s.y, &s.vx, &s.vy, &s.omega, &s.vx_prev, &s.vy_prev, &s.ax_prev,
+                    &s.ay_prev, &s.alpha_prev, &s.ax, &s.ay, &s.alpha})
+        r.vec(*v, n);
+    auto& nl = sim.nl_;
+    r.vec(nl.start, n + 1);
+    r.vec(nl.j);
+    const std::uint64_t m = nl.j.size();
+    r.vec(nl.shift_x, m);
+    r.vec(nl.shift_y, m);
+    r.vec(nl.stretch, m);
+    r.vec(nl.ct_prev, m);
+    r.vec(nl.touching, m);
+    r.vec(nl.fn, m);
+    r.vec(nl.ft, m);
+    r.pod(sim.walls_[0]);
+    r.pod(sim.walls_[1]);
+    r.vec(sim.near_wall_);
+    r.vec(sim.wall_contacts_);
+    r.vec(sim.x_build_, n);
+    r.vec(sim.y_build_, n);
+    r.vec(sim.last_forced_step_, n);
+    r.pod(sim.en_);
+    r.pod(sim.wall_sums_);
+    r.pod(sim.power_prev_);
+    r.pod(sim.power_now_);
+    r.pod(sim.power_wall_prev_);
+    r.pod(sim.wall_power_now_);
+    r.pod(sim.spring_normal_);
+    r.pod(sim.spring_tangential_);
+    r.pod(sim.max_overlap_);
+    r.pod(sim.max_overlap_particle_);
+    if (!r.done()) throw std::invalid_argument("checkpoint has trailing data");
+    // Structural sanity of the neighbour list (indices in range, CSR monotone).
+    for (std::uint64_t i = 0; i < n; ++i)
+        if (nl.start[i] > nl.start[i + 1])
+            throw std::invalid_argument("checkpoint: corrupt neighbour list");
+    if (nl.start[0] != 0 || static_cast<std::uint64_t>(nl.start[n]) != m)
+        throw std::invalid_argument("checkpoint: corrupt neighbour list");
+    for (auto k : nl.j)
+        if (k < 0 || static_cast<std::uint64_t>(k) >= n)
+            throw std::invalid_argument("checkpoint: corrupt neighbour list");
+    for (auto k : sim.near_wall_)
+        if (k < 0 || static_cast<std::uint64_t>(k) >= n)
+            throw std::invalid_argument("checkpoint: corrupt wall list");
+    return sim;
+}
+
+std::string Simulation::health_problem(double max_overlap) const {
+    const std::size_t n = s_.size();
+    const double ylim = 0.5 * box_.ly;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double vals[5] = {s_.x[i], s_.y[i], s_.vx[i], s_.vy[i], s_.omega[i]};
+        for (double v : vals)
+            if (!std::isfinite(v))
+                return fmt::format(
+                    "particle {} has a non-finite position or velocity at t = {:.6g} "
+                    "(likely cause: dt too large for the stiffness, or a blow-up)",
+                    i, time());
+        if (!box_.periodic_y && std::fabs(s_.y[i]) > ylim)
+            return fmt::format(
+                "particle {} left the channel (y = {:.6g}) at t = {:.6g} (likely cause: dt "
+                "too large or k_n too low for the impact speeds: it passed a wall row)",
+                i, s_.y[i], time());
+    }
+    if (max_overlap_ > max_overlap * p_.system.diameter)
+        return fmt::format(
+            "particle {} overlaps by {:.4g} diameters at t = {:.6g}, more than the "
+            "allowed {:.4g} (likely cause: k_n too low for the speeds, or dt too large)",
+            max_overlap_particle_, max_overlap_, time(), max_overlap);
+    return {};
+}
+
+} // namespace gs::dem
