@@ -1,4 +1,5 @@
 add_library(granshear_steady STATIC steady_equation.cpp quadrature_solver.cpp shooting_solver.cpp
-                                    steady_solver.cpp)
+                                    steady_solver.cpp
+                                    wall_conditions.cpp fit.cpp)
 target_link_libraries(granshear_steady PUBLIC granshear_kinetic granshear_core
-                                       PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial fmt::fmt)
+                                       PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial fmt::fmt Eigen3::Eigen)

@@ -162,6 +162,16 @@ CentreSolution solve_centre_fraction(double epsilon, const SteadyParameters& par
     MassFunction mass(eq, params);
     const double nu_bar = params.mean_fraction;
     auto finish = [&](double x) {
+        // A bracket against a jammed profile (f = +inf) converges onto the jamming threshold
+        // without a root: check.
+        const MassPoint at = mass(x);
+        if (!at.valid() || !(std::abs(at.f) <= 1e-9 * nu_bar))
+            throw std::runtime_error(fmt::format(
+                "steady: no {} profile with mean area fraction {} for epsilon = {:.6g}: {}",
+                to_string(params.shape), nu_bar, epsilon,
+                at.failure.empty() ? "the profile reaches close packing at the walls before "
+                                     "it holds the mass"
+                                   : at.failure));
         const double nu0 = centre_from_x(x);
         return CentreSolution{nu0, eq.source(nu0) <= 0, mass.evaluations};
     };

@@ -1,0 +1,274 @@
+// `granshear steady [CONFIG]`: the steady-state theory of Section V (Figs. 9, 10).
+// Three modes: given stresses (p, tau or epsilon), Johnson-Jackson wall conditions (phi, Phi
+// give p and tau), and a least-squares fit of p and tau to a measured profile.  The physics is
+// in src/steady/; this file reads options, calls it and writes the files.
+#include "cli/common.hpp"
+#include "cli/registry.hpp"
+#include "core/io.hpp"
+#include "steady/fit.hpp"
+#include "steady/steady_solver.hpp"
+#include "steady/wall_conditions.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <optional>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+namespace gs::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+struct SteadyOptions {
+    std::string config;
+    std::string out = "out/steady";
+    std::vector<std::string> sets;
+    std::optional<double> p, tau, epsilon, phi, Phi;
+    std::optional<int> points;
+    std::string method, shape, fit;
+    bool wall_conditions = false, force = false, quiet = false;
+};
+
+json summary_json(const steady::SteadySummary& s) {
+    json j;
+    j["nu_center"] = s.nu_center;
+    j["nu_wall"] = s.nu_wall;
+    j["theta_center"] = s.theta_center;
+    j["theta_wall"] = s.theta_wall;
+    j["u_x_wall"] = s.u_x_wall;
+    j["cluster_width"] = s.cluster_width;
+    j["cluster_width_definition"] = "total width of the region where nu > nu_bar";
+    j["epsilon"] = s.epsilon;
+    j["p"] = s.pressure;
+    j["tau"] = s.shear_stress;
+    j["e"] = s.restitution;
+    j["method"] = steady::to_string(s.method);
+    j["shape"] = steady::to_string(s.shape);
+    j["uniform"] = s.uniform;
+    j["mean_fraction"] = s.mean_fraction;
+    j["residual"] = s.residual;
+    j["residual_definition"] =
+        "max cell-balance residual of d/dy(F dnu/dy) = G and dnu/dy = w/F on the grid, "
+        "relative to h max|G| and h max|dnu/dy|";
+    j["residual_fd4"] = s.residual_fd4;
+    j["mass_evaluations"] = s.mass_iterations;
+    j["solve_seconds"] = s.solve_seconds;
+    const auto& e = s.energy;
+    j["energy_per_wall"] = {{"units", "rho_p U^3 / 8 per unit length, one half channel"},
+                            {"heat_in_through_wall", e.heat_in_per_wall},
+                            {"collisional_dissipation", e.dissipation},
+                            {"viscous_heating", e.viscous_heating},
+                            {"wall_work_max", e.wall_work},
+                            {"slip_heating", e.slip_heating},
+                            {"implied_wall_loss", e.implied_wall_loss},
+                            {"balance_residual", e.balance_residual},
+                            {"heat_in_over_wall_work", e.heat_in_per_wall / e.wall_work}};
+    return j;
+}
+
+void write_profile(const fs::path& out, const steady::SteadyProfile& pr) {
+    core::CsvWriter csv(out / "steady.csv",
+                        {"y", "nu", "theta", "u_x", "du_x_dy", "dnu_dy", "q_y"});
+    for (std::size_t i = 0; i < pr.y.size(); ++i)
+        csv.row({pr.y[i], pr.nu[i], pr.theta[i], pr.u_x[i], pr.du_x_dy[i], pr.dnu_dy[i],
+                 pr.heat_flux[i]});
+    csv.close();
+}
+
+int run_steady(const SteadyOptions& o) {
+    auto cfg = load_config(o.config, o.sets);
+    steady::SteadyParameters sp;
+    sp.channel_width = cfg.get_double("system.channel_width", 180.0);
+    sp.mean_fraction = cfg.get_double("system.area_fraction", 0.121);
+    sp.restitution = cfg.get_double("kinetic.restitution", 0.798);
+    sp.pressure = cfg.get_double("steady.pressure", 0.1);
+    sp.shear_stress = cfg.get_double("steady.shear_stress", -0.0017);
+    const std::optional<double> cfg_eps = cfg.find_double("steady.epsilon");
+    sp.grid_points = int(cfg.get_int("steady.grid_points", 1801));
+    std::string method = cfg.get_string("steady.method", "quadrature");
+    std::string shape = cfg.get_string("steady.shape", "auto");
+    std::string boundary = cfg.get_string("steady.boundary", "stresses");
+    double phi = cfg.get_double("steady.roughness", 0.20);
+    double Phi = cfg.get_double("steady.hardness", 0.24);
+    std::string fit_path = cfg.get_string("steady.fit_profile", "");
+    cfg.check_all_used_in({"steady", "kinetic"});
+
+    if (!o.method.empty()) method = o.method;
+    if (!o.shape.empty()) shape = o.shape;
+    if (!o.fit.empty()) fit_path = o.fit;
+    if (o.phi) phi = *o.phi;
+    if (o.Phi) Phi = *o.Phi;
+    if (o.points) sp.grid_points = *o.points;
+    if (o.wall_conditions) boundary = "johnson_jackson";
+    if (boundary != "stresses" && boundary != "johnson_jackson")
+        throw InputError(fmt::format(
+            "steady.boundary = '{}': expected 'stresses' or 'johnson_jackson'", boundary));
+    sp.method = steady::parse_steady_method(method);
+    sp.shape = steady::parse_cluster_shape(shape);
+    if (o.p) sp.pressure = *o.p;
+    if (o.tau) sp.shear_stress = *o.tau;
+    std::optional<double> eps = o.epsilon ? o.epsilon : (o.tau ? std::nullopt : cfg_eps);
+    if (o.epsilon && o.tau) throw InputError("--epsilon and --tau exclude each other");
+    if (eps) {
+        if (!(*eps >= 0) || !std::isfinite(*eps))
+            throw InputError(fmt::format("epsilon = {}: must be >= 0", *eps));
+        sp.shear_stress = -sp.pressure * std::sqrt(*eps); // top wall moves at +U/2: tau < 0
+    }
+    if (!(sp.pressure > 0)) throw InputError(fmt::format("p = {}: must be > 0", sp.pressure));
+    if (!(phi > 0) || !(Phi >= 0))
+        throw InputError(fmt::format("steady.roughness = {} must be > 0 and steady.hardness = "
+                                     "{} >= 0",
+                                     phi, Phi));
+    const int modes = (boundary == "johnson_jackson") + !fit_path.empty();
+    if (modes > 1) throw InputError("--wall-conditions and --fit exclude each other");
+
+    const fs::path out = o.out;
+    prepare_output_dir(out,
+                       cfg.canonical_text() +
+                           fmt::format("\n#{} {} {} {} {} {} {} {}", sp.pressure, sp.shear_stress,
+                                       method, shape, boundary, phi, Phi, fit_path) +
+                           fmt::format(" {}", sp.grid_points),
+                       "steady", o.force);
+
+    json j;
+    j["command"] = "steady";
+    j["nu_bar"] = sp.mean_fraction;
+    j["channel_width"] = sp.channel_width;
+    steady::SteadyProfile profile;
+    try {
+        if (boundary == "johnson_jackson") {
+            const auto jj = steady::solve_steady_johnson_jackson(sp, {phi, Phi});
+            profile = jj.profile;
+            j.update(summary_json(profile.summary));
+            j["mode"] = "johnson_jackson";
+            j["johnson_jackson"] = {{"phi", phi},
+                                    {"Phi", Phi},
+                                    {"momentum_residual", jj.momentum_residual},
+                                    {"energy_residual", jj.energy_residual},
+                                    {"epsilon_roots_found", jj.epsilon_roots},
+                                    {"evaluations", jj.evaluations}};
+        } else if (!fit_path.empty()) {
+            const auto table = core::read_csv(fit_path);
+            steady::MeasuredProfile m;
+            m.y = table.col("y");
+            m.nu = table.col("nu");
+            m.theta = table.col("theta");
+            m.u_x = table.col("u_x");
+            if (table.has("nu_err") || table.has("theta_err") || table.has("u_x_err")) {
+                m.nu_error = table.col("nu_err");
+                m.theta_error = table.col("theta_err");
+                m.u_x_error = table.col("u_x_err");
+            }
+            const auto f = steady::fit_steady_profile(m, sp);
+            profile = f.profile;
+            j.update(summary_json(profile.summary));
+            j["mode"] = "fit";
+            j["fit"] = {{"profile", fit_path},
+                        {"fitted_to", "nu, theta and u_x of the measured profile"},
+                        {"p", f.pressure},
+                        {"p_error", f.pressure_error},
+                        {"tau", f.shear_stress},
+                        {"tau_error", f.shear_stress_error},
+                        {"correlation_p_tau", f.correlation},
+                        {"chi2_per_dof", f.chi2_per_dof},
+                        {"rms_nu", f.rms_nu},
+                        {"rms_theta", f.rms_theta},
+                        {"rms_u_x", f.rms_u_x},
+                        {"sigma_nu", f.sigma_nu},
+                        {"sigma_theta", f.sigma_theta},
+                        {"sigma_u_x", f.sigma_u_x},
+                        {"weighting", f.weighting},
+                        {"iterations", f.iterations},
+                        {"points", f.points},
+                        {"start_p", sp.pressure},
+                        {"start_tau", sp.shear_stress}};
+        } else {
+            profile = steady::solve_steady(sp);
+            j.update(summary_json(profile.summary));
+            j["mode"] = "stresses";
+        }
+    } catch (const std::runtime_error& err) {
+        if (dynamic_cast<const InputError*>(&err)) throw;
+        std::fprintf(stderr, "steady: %s\n", err.what());
+        return 1;
+    }
+    write_profile(out, profile);
+    core::write_json_atomic(out / "summary.json", j);
+
+    if (!o.quiet) {
+        const auto& s = profile.summary;
+        std::printf("steady (%s, %s, %s): p = %.6g, tau = %.6g, epsilon = %.6g, e = %g\n",
+                    j["mode"].get<std::string>().c_str(), steady::to_string(s.method).c_str(),
+                    steady::to_string(s.shape).c_str(), s.pressure, s.shear_stress, s.epsilon,
+                    s.restitution);
+        std::printf("  nu_center = %.8g  nu_wall = %.6g  cluster_width = %.5g\n", s.nu_center,
+                    s.nu_wall, s.cluster_width);
+        std::printf("  theta_center = %.6g  theta_wall = %.6g  u_x_wall = %.6g\n", s.theta_center,
+                    s.theta_wall, s.u_x_wall);
+        std::printf("  residual = %.2g  mass = %.12g  (%.3f s)\n", s.residual, s.mean_fraction,
+                    s.solve_seconds);
+        std::printf("  heat in per wall = %.4g vs wall work |tau| U/2 = %.4g (slip heating "
+                    "%.4g)\n",
+                    s.energy.heat_in_per_wall, s.energy.wall_work, s.energy.slip_heating);
+        if (j.contains("fit")) {
+            const auto& f = j["fit"];
+            std::printf("  fit: p = %.6g +- %.2g, tau = %.6g +- %.2g\n", f["p"].get<double>(),
+                        f["p_error"].get<double>(), f["tau"].get<double>(),
+                        f["tau_error"].get<double>());
+        }
+    }
+    return 0;
+}
+
+Registrar reg(
+    "steady",
+    "Steady-state theory across the channel (paper Section V, Figs. 9-10): nu, theta, u_x",
+    [](CLI::App& sub) -> Runner {
+        auto o = std::make_shared<SteadyOptions>();
+        sub.add_option("config", o->config, "TOML configuration (default configs/paper.toml)");
+        sub.add_option("--out,-o", o->out, "output directory (default out/steady)");
+        sub.add_option("--set", o->sets,
+                       "override a configuration key, e.g. steady.pressure=0.06 "
+                       "(repeatable)");
+        sub.add_option("--p", o->p,
+                       "normal stress p = P_yy in rho_p U^2/4 (default steady.pressure, 0.1)");
+        sub.add_option("--tau", o->tau,
+                       "shear stress tau = P_yx (default steady.shear_stress, -0.0017)");
+        sub.add_option("--epsilon", o->epsilon,
+                       "epsilon = (tau/p)^2 instead of tau; tau = -p sqrt(epsilon) "
+                       "(default steady.epsilon, unset)");
+        sub.add_flag("--wall-conditions", o->wall_conditions,
+                     "close the problem with the Johnson-Jackson wall conditions and solve for p "
+                     "and tau (steady.boundary = \"johnson_jackson\")");
+        sub.add_option("--phi", o->phi,
+                       "wall roughness phi of eq. (8.4) (default steady.roughness, 0.20)");
+        sub.add_option("--Phi", o->Phi,
+                       "wall hardness Phi of eq. (8.7) (default steady.hardness, 0.24)");
+        sub.add_option("--fit", o->fit,
+                       "fit p and tau to a measured profile: CSV with columns y, nu, theta, u_x "
+                       "(optional nu_err, theta_err, u_x_err); --p/--tau are the start values "
+                       "(default steady.fit_profile, unset)");
+        sub.add_option("--method", o->method,
+                       "quadrature (the paper's) or shooting (CVODE in y) (default "
+                       "steady.method, quadrature)");
+        sub.add_option("--shape", o->shape,
+                       "auto, centre (dense cluster at y = 0) or walls (dense wall layers) "
+                       "(default steady.shape, auto)");
+        sub.add_option("--points", o->points,
+                       "grid points on [-Delta/2, Delta/2] (default steady.grid_points, 1801)");
+        sub.add_flag("--force", o->force, "overwrite an output directory of another configuration");
+        sub.add_flag("--quiet,-q", o->quiet, "no summary on stdout");
+        sub.footer("Reads system.channel_width (Delta), system.area_fraction (nu_bar), "
+                   "kinetic.restitution (e) and the [steady] keys.\n"
+                   "Writes steady.csv (y, nu, theta, u_x, du_x_dy, dnu_dy, q_y) and "
+                   "summary.json (nu_center, nu_wall, theta_center, theta_wall, u_x_wall, "
+                   "cluster_width, epsilon, p, tau, e, method, residual, energy budget; the "
+                   "fit or wall-condition results).  Exit 1 when no steady state exists.");
+        return [o] { return run_steady(*o); };
+    });
+
+} // namespace
+} // namespace gs::cli

@@ -1,0 +1,174 @@
+#include "steady/wall_conditions.hpp"
+
+#include "core/error.hpp"
+#include "kinetic/jenkins_richman.hpp"
+#include "kinetic/radial_distribution.hpp"
+#include "steady/half_channel.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace gs::steady {
+namespace {
+
+constexpr double quarter_pi = std::numbers::pi / 4;
+
+// Everything the wall conditions need from the profile for a given epsilon.
+struct WallState {
+    bool ok = false;
+    std::string failure;
+    double epsilon = 0, nu_center = 0, nu_wall = 0, flux_wall = 0, shear_integral = 0;
+    double A = 0, B = 0; // (pi/4) phi nu g alpha^(-1/2) and (pi/4) Phi nu g alpha^(-3/2)
+    double energy = 0;   // W + epsilon / A - B  (zero at a solution)
+    double sqrt_p() const { return A / (std::sqrt(epsilon) * (1 + 2 * A * shear_integral)); }
+};
+
+WallState wall_state(double epsilon, SteadyParameters params, const JohnsonJacksonWall& wall,
+                     double guess, int& evaluations) {
+    WallState s;
+    s.epsilon = epsilon;
+    params.centre_fraction_guess = guess;
+    try {
+        const CentreSolution cs = solve_centre_fraction(epsilon, params);
+        evaluations += cs.evaluations;
+        s.nu_center = cs.nu_center;
+    } catch (const std::runtime_error& err) {
+        s.failure = err.what();
+        return s;
+    }
+    const SteadyEquation eq{params.restitution, epsilon};
+    const double half = 0.5 * params.channel_width;
+    const HalfChannel h = params.method == SteadyMethod::quadrature
+                              ? integrate_half_channel_quadrature(eq, s.nu_center, half, {})
+                              : integrate_half_channel_shooting(eq, s.nu_center, half, {});
+    if (!h.ok) {
+        s.failure = h.failure;
+        return s;
+    }
+    s.nu_wall = h.nu_wall;
+    s.flux_wall = h.flux_wall;
+    s.shear_integral = h.shear_integral;
+    const double g = kinetic::radial_distribution(h.nu_wall, params.restitution);
+    const double alpha = eq.alpha(h.nu_wall);
+    s.A = quarter_pi * wall.roughness * h.nu_wall * g / std::sqrt(alpha);
+    s.B = quarter_pi * wall.hardness * h.nu_wall * g / (alpha * std::sqrt(alpha));
+    // eq. (8.6) divided by p^(3/2), with (8.4) used for the slip (docs/steady.md)
+    s.energy = h.flux_wall + epsilon / s.A - s.B;
+    s.ok = true;
+    return s;
+}
+
+} // namespace
+
+JohnsonJacksonSolution solve_steady_johnson_jackson(const SteadyParameters& params,
+                                                    const JohnsonJacksonWall& wall) {
+    if (!(wall.roughness > 0) || !(wall.hardness >= 0))
+        throw InputError(fmt::format(
+            "Johnson-Jackson wall: roughness phi = {} must be > 0 and hardness Phi = {} >= 0",
+            wall.roughness, wall.hardness));
+    JohnsonJacksonSolution out;
+    // Scan log epsilon; each point warm-starts the mass solve from the previous one.
+    std::vector<WallState> scan;
+    double guess = 0;
+    for (double l = -8; l <= 0.0001; l += 0.1) {
+        WallState s = wall_state(std::pow(10.0, l), params, wall, guess, out.evaluations);
+        if (s.ok) guess = s.nu_center;
+        scan.push_back(s);
+    }
+    // Where solutions stop existing (e.g. the wall layers reach close packing), bisect towards
+    // the boundary so that a sign change next to it is not missed.
+    for (std::size_t i = 0; i + 1 < scan.size(); ++i) {
+        if (scan[i].ok == scan[i + 1].ok) continue;
+        double good = std::log(scan[i].ok ? scan[i].epsilon : scan[i + 1].epsilon);
+        double bad = std::log(scan[i].ok ? scan[i + 1].epsilon : scan[i].epsilon);
+        WallState edge = scan[i].ok ? scan[i] : scan[i + 1];
+        for (int k = 0; k < 30; ++k) {
+            const double mid = 0.5 * (good + bad);
+            WallState m = wall_state(std::exp(mid), params, wall, edge.nu_center, out.evaluations);
+            if (m.ok) {
+                good = mid;
+                edge = m;
+            } else {
+                bad = mid;
+            }
+        }
+        scan.insert(scan.begin() + i + 1, edge);
+        ++i;
+    }
+    const WallState* a = nullptr;
+    const WallState* b = nullptr;
+    for (std::size_t i = 0; i + 1 < scan.size(); ++i) {
+        if (!scan[i].ok || !scan[i + 1].ok) continue;
+        if ((scan[i].energy > 0) != (scan[i + 1].energy > 0)) {
+            out.epsilon_roots.push_back(std::sqrt(scan[i].epsilon * scan[i + 1].epsilon));
+            if (!a) {
+                a = &scan[i];
+                b = &scan[i + 1];
+            }
+        }
+    }
+    if (!a) {
+        std::string why;
+        for (const auto& s : scan)
+            if (!s.ok) {
+                why = " (e.g. " + s.failure + ")";
+                break;
+            }
+        throw std::runtime_error(
+            fmt::format("steady: the Johnson-Jackson energy condition has no root for epsilon in "
+                        "[1e-8, 1] with phi = {}, Phi = {}{}",
+                        wall.roughness, wall.hardness, why));
+    }
+    // Illinois regula falsi in log epsilon.
+    WallState lo = *a, hi = *b;
+    double flo = lo.energy, fhi = hi.energy;
+    WallState best = std::abs(flo) < std::abs(fhi) ? lo : hi;
+    int side = 0;
+    for (int it = 0; it < 100; ++it) {
+        const double xl = std::log(lo.epsilon), xh = std::log(hi.epsilon);
+        double x = (xl * fhi - xh * flo) / (fhi - flo);
+        if (!(x > std::min(xl, xh) && x < std::max(xl, xh))) x = 0.5 * (xl + xh);
+        WallState m = wall_state(std::exp(x), params, wall, best.nu_center, out.evaluations);
+        if (!m.ok) throw std::runtime_error("steady: Johnson-Jackson solve failed: " + m.failure);
+        best = m;
+        const double scale = std::abs(m.flux_wall) + m.B + m.epsilon / m.A;
+        if (std::abs(m.energy) <= 1e-12 * scale || std::abs(xh - xl) < 1e-14) break;
+        if ((m.energy > 0) == (flo > 0)) {
+            lo = m;
+            flo = m.energy;
+            if (side == -1) fhi *= 0.5;
+            side = -1;
+        } else {
+            hi = m;
+            fhi = m.energy;
+            if (side == 1) flo *= 0.5;
+            side = 1;
+        }
+    }
+    const double sqrt_p = best.sqrt_p();
+    SteadyParameters solved = params;
+    solved.pressure = sqrt_p * sqrt_p;
+    solved.shear_stress = -solved.pressure * std::sqrt(best.epsilon);
+    solved.centre_fraction_guess = best.nu_center;
+    out.profile = solve_steady(solved);
+
+    // Check both wall conditions on the final profile (top wall).
+    const auto& s = out.profile.summary;
+    const double g = kinetic::radial_distribution(s.nu_wall, params.restitution);
+    const double tau = s.shear_stress;
+    const double momentum_rhs =
+        quarter_pi * wall.roughness * s.nu_wall * g * std::sqrt(s.theta_wall) * (1 - s.u_x_wall);
+    out.momentum_residual = (-tau - momentum_rhs) / std::abs(tau);
+    const double heat_in = s.energy.heat_in_per_wall;
+    const double wall_loss =
+        quarter_pi * wall.hardness * s.nu_wall * g * std::pow(s.theta_wall, 1.5);
+    out.energy_residual = (heat_in - (-tau * (1 - s.u_x_wall) - wall_loss)) /
+                          (std::abs(heat_in) + wall_loss + std::abs(tau));
+    return out;
+}
+
+} // namespace gs::steady
