@@ -5,13 +5,20 @@
 #include "core/io.hpp"
 #include "core/units.hpp"
 #include "dem/simulation.hpp"
+#include "fields/block_average.hpp"
+#include "fields/cell_fields.hpp"
+#include "fields/contact_statistics.hpp"
+#include "fields/slab_profiles.hpp"
+#include "fields/stress.hpp"
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -47,6 +54,137 @@ void write_snapshot(const fs::path& path, const dem::Simulation& sim) {
     w.close();
 }
 
+// ---- coarse-grained fields, stresses and contact statistics (docs/fields.md) ----
+
+// The paper's reported values (Section II.B, fitted p and tau of Section V), for the summary.
+constexpr double kPaperContactFraction = 0.01014;
+constexpr double kPaperMultibodyFraction = 0.024;
+constexpr double kPaperTau = -0.0017;
+constexpr double kPaperPressureFrictionless = 0.1, kPaperPressureFrictional = 0.06;
+constexpr const char* kStressUnitNote =
+    "P* = P / (rho_p U^2/4), rho_p = 4 m/(pi sigma^2), U = 2: rho_p U^2/4 = 4/pi in simulation "
+    "units, so P* = (pi/4) P_sim (force per length)";
+
+struct FieldOptions {
+    bool enabled = true;
+    double sample_interval = 0.1; // 250 steps at dt = 4e-4
+    std::vector<double> times = {20, 60, 380};
+    double window = 2.0;
+    double steady_start = 0; // derived default: t_end / 2
+    int steady_blocks = 10;
+    double slab_width = 1.0, cell_size = 1.0;
+};
+
+FieldOptions field_options(core::Config& cfg, double t_end) {
+    FieldOptions f;
+    f.enabled = cfg.get_bool("fields.enabled", true);
+    f.sample_interval = cfg.get_double("fields.sample_interval", f.sample_interval);
+    if (!(f.sample_interval > 0)) cfg.fail("fields.sample_interval", "must be positive");
+    f.times = cfg.get_double_array("fields.times", f.times);
+    for (double t : f.times)
+        if (t < 0) cfg.fail("fields.times", "times must not be negative");
+    f.window = cfg.get_double("fields.window", f.window);
+    if (!(f.window >= 0)) cfg.fail("fields.window", "must not be negative");
+    f.steady_start = cfg.get_double("fields.steady_start", 0.5 * t_end);
+    if (!(f.steady_start >= 0)) cfg.fail("fields.steady_start", "must not be negative");
+    const auto blocks = cfg.get_int("fields.steady_blocks", f.steady_blocks);
+    if (blocks < 2 || blocks > 1000) cfg.fail("fields.steady_blocks", "must lie in [2, 1000]");
+    f.steady_blocks = static_cast<int>(blocks);
+    f.slab_width = cfg.get_double("fields.slab_width", f.slab_width);
+    if (!(f.slab_width > 0)) cfg.fail("fields.slab_width", "must be positive");
+    f.cell_size = cfg.get_double("fields.cell_size", f.cell_size);
+    if (!(f.cell_size > 0)) cfg.fail("fields.cell_size", "must be positive");
+    return f;
+}
+
+// Profiles and 2D fields averaged over the window [t_begin, t_end] around `time`.
+struct ProfileWindow {
+    double time, t_begin, t_end;
+    fields::SlabProfileAccumulator slabs;
+    fields::CellFieldAccumulator cells;
+    bool written = false;
+};
+
+void add_wall_sums(dem::WallSums& a, const dem::WallSums& b) {
+    a.steps += b.steps;
+    for (int s = 0; s < 2; ++s) {
+        a.fx[s] += b.fx[s];
+        a.fy[s] += b.fy[s];
+        a.power[s] += b.power[s];
+    }
+}
+
+std::vector<std::string> profile_columns() {
+    return {"y",
+            "nu",
+            "u_x",
+            "u_y",
+            "theta",
+            "P_xx",
+            "P_xy",
+            "P_yy",
+            "counts",
+            "P_xx_kinetic",
+            "P_xy_kinetic",
+            "P_yy_kinetic",
+            "P_xy_antisymmetric"};
+}
+
+// Profiles in the paper's units: y from the channel centre (sigma), u in U/2, theta, P*.
+void write_profile(const fs::path& path, const fields::SlabProfile& pr) {
+    core::CsvWriter w(path, profile_columns());
+    auto ps = [](double v) { return fields::to_paper_stress(v); };
+    for (std::size_t k = 0; k < pr.y.size(); ++k)
+        w.row({pr.y[k], pr.nu[k], pr.u_x[k], pr.u_y[k], pr.theta[k], ps(pr.P_xx[k]), ps(pr.P_xy[k]),
+               ps(pr.P_yy[k]), pr.counts[k], ps(pr.P_xx_kinetic[k]), ps(pr.P_xy_kinetic[k]),
+               ps(pr.P_yy_kinetic[k]), ps(pr.P_xy_antisymmetric[k])});
+    w.close();
+}
+
+void write_cell_fields(const fs::path& path, const fields::CellFields& f) {
+    core::CsvWriter w(path, {"x", "y", "nu", "u_x", "u_y", "theta", "counts"});
+    for (std::size_t c = 0; c < f.x.size(); ++c)
+        w.row({f.x[c], f.y[c], f.nu[c], f.u_x[c], f.u_y[c], f.theta[c], f.counts[c]});
+    w.close();
+}
+
+json estimate_json(const fields::BlockEstimate& e, double scale = 1.0) {
+    auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+    return {{"mean", num(e.mean * scale)},
+            {"standard_error", num(e.standard_error * scale)},
+            {"blocks", e.blocks}};
+}
+
+// The steady-state profile: pooled over the blocks, errors from the spread of the blocks.
+void write_steady_profile(const fs::path& path,
+                          const std::vector<fields::SlabProfileAccumulator>& blocks) {
+    fields::SlabProfileAccumulator all = blocks.front();
+    for (std::size_t b = 1; b < blocks.size(); ++b)
+        all += blocks[b];
+    const auto pr = all.profile();
+    std::vector<fields::SlabProfile> bp;
+    for (const auto& b : blocks)
+        if (b.samples() > 0) bp.push_back(b.profile());
+    auto se = [&](auto member) {
+        std::vector<std::vector<double>> v;
+        for (const auto& p : bp)
+            v.push_back(p.*member);
+        return fields::standard_error_over_blocks(v);
+    };
+    using P = fields::SlabProfile;
+    const auto e_nu = se(&P::nu), e_ux = se(&P::u_x), e_uy = se(&P::u_y), e_th = se(&P::theta);
+    const auto e_xx = se(&P::P_xx), e_xy = se(&P::P_xy), e_yy = se(&P::P_yy);
+    core::CsvWriter w(path, {"y", "nu", "nu_err", "u_x", "u_x_err", "u_y", "u_y_err", "theta",
+                             "theta_err", "P_xx", "P_xx_err", "P_xy", "P_xy_err", "P_yy",
+                             "P_yy_err", "counts", "P_xy_kinetic", "P_xy_antisymmetric"});
+    auto ps = [](double v) { return fields::to_paper_stress(v); };
+    for (std::size_t k = 0; k < pr.y.size(); ++k)
+        w.row({pr.y[k], pr.nu[k], e_nu[k], pr.u_x[k], e_ux[k], pr.u_y[k], e_uy[k], pr.theta[k],
+               e_th[k], ps(pr.P_xx[k]), ps(e_xx[k]), ps(pr.P_xy[k]), ps(e_xy[k]), ps(pr.P_yy[k]),
+               ps(e_yy[k]), pr.counts[k], ps(pr.P_xy_kinetic[k]), ps(pr.P_xy_antisymmetric[k])});
+    w.close();
+}
+
 int run_dem(const DemOptions& o) {
     auto cfg = load_config(o.config, o.sets);
     auto params = dem_params_from_config(cfg);
@@ -57,12 +195,17 @@ int run_dem(const DemOptions& o) {
     auto snapshot_times = cfg.get_double_array("output.snapshot_times", {0, 20, 60, 380});
     for (double t : snapshot_times)
         if (t < 0) cfg.fail("output.snapshot_times", "times must not be negative");
+    const auto fopt = field_options(cfg, t_end);
     cfg.check_all_used_in(
-        {"system", "particle", "contact", "wall", "init", "neighbor", "run", "output"});
+        {"system", "particle", "contact", "wall", "init", "neighbor", "run", "output", "fields"});
 
     const fs::path out = o.out;
     prepare_output_dir(out, cfg.canonical_text(), "dem", o.force);
     core::ensure_directory(out / "snapshots");
+    if (fopt.enabled) {
+        core::ensure_directory(out / "profiles");
+        core::ensure_directory(out / "fields");
+    }
 
     omp_set_num_threads(params.threads);
     std::unique_ptr<dem::Simulation> simp;
@@ -81,6 +224,111 @@ int run_dem(const DemOptions& o) {
         if (st <= steps_total) snapshot_steps.push_back(st);
     }
     std::sort(snapshot_steps.begin(), snapshot_steps.end());
+
+    // Sampling of fields, stresses and contacts every sample_every steps (step 0 included).
+    const auto sample_every = std::max<std::int64_t>(1, std::llround(fopt.sample_interval / dt));
+    const double lx = sim.box().lx, ly = sim.box().ly;
+    const auto slab_grid =
+        fields::SlabGrid::spanning(-ly / 2, ly, fopt.slab_width, sim.box().periodic_y);
+    const auto cell_grid = fields::CellGrid::spanning(
+        lx, fopt.cell_size,
+        fields::SlabGrid::spanning(-ly / 2, ly, fopt.cell_size, sim.box().periodic_y));
+    const double diameter = params.system.diameter, mass = params.system.mass;
+    std::vector<ProfileWindow> windows;
+    for (double t : fopt.times) {
+        if (!fopt.enabled || t > t_end + 0.5 * dt) continue;
+        windows.push_back({t, std::max(0.0, t - fopt.window / 2),
+                           std::min(t_end, t + fopt.window / 2),
+                           fields::SlabProfileAccumulator(slab_grid, lx, diameter, mass),
+                           fields::CellFieldAccumulator(cell_grid, diameter), false});
+    }
+    const double steady_begin = std::min(fopt.steady_start, t_end);
+    std::vector<fields::SlabProfileAccumulator> steady_blocks(
+        fopt.enabled ? fopt.steady_blocks : 0,
+        fields::SlabProfileAccumulator(slab_grid, lx, diameter, mass));
+    // Steady-window series (one entry per sample).
+    std::vector<double> s_contact, s_contact_mobile, s_multibody, s_contacts, s_coordination;
+    std::vector<double> s_tau[2], s_p[2], s_tau_bulk, s_p_bulk;
+    core::CsvWriter contacts_csv, stress_csv;
+    if (fopt.enabled) {
+        contacts_csv = core::CsvWriter(out / "contacts.csv",
+                                       {"t", "contact_fraction", "contact_fraction_mobile",
+                                        "multibody_fraction", "coordination", "contacts",
+                                        "wall_contacts", "multibody_contacts"});
+        stress_csv = core::CsvWriter(out / "stress.csv",
+                                     {"t", "tau_bottom", "tau_top", "p_bottom", "p_top", "tau_bulk",
+                                      "p_bulk", "tau_bulk_contact", "p_bulk_contact"});
+    }
+    // Wall sums are taken from the engine at every output and every sample and shared by
+    // wall.csv (energy intervals) and stress.csv (sample intervals).
+    dem::WallSums wall_pending, stress_pending;
+    auto drain_wall_sums = [&] {
+        const auto ws = sim.take_wall_sums();
+        add_wall_sums(wall_pending, ws);
+        add_wall_sums(stress_pending, ws);
+    };
+    const double eps_t = 0.25 * dt;
+    auto write_window = [&](ProfileWindow& w) {
+        if (w.written) return;
+        w.written = true;
+        if (w.slabs.samples() == 0) return;
+        write_profile(out / "profiles" / ("t=" + time_label(w.time) + ".csv"), w.slabs.profile());
+        write_cell_fields(out / "fields" / ("t=" + time_label(w.time) + ".csv"), w.cells.fields());
+        w.slabs.clear();
+        w.cells.clear();
+    };
+    auto sample = [&] {
+        const double t = sim.time();
+        const auto contacts = sim.contacts();
+        const auto& ps = sim.particles();
+        for (auto& w : windows)
+            if (!w.written && t >= w.t_begin - eps_t && t <= w.t_end + eps_t) {
+                w.slabs.add_sample(ps, contacts);
+                w.cells.add_sample(ps);
+            }
+        const bool steady = t >= steady_begin - eps_t && t_end > steady_begin;
+        if (steady) {
+            const auto nb = static_cast<int>(steady_blocks.size());
+            const int b = std::clamp(
+                static_cast<int>(std::floor((t - steady_begin) / (t_end - steady_begin) * nb)), 0,
+                nb - 1);
+            steady_blocks[b].add_sample(ps, contacts);
+        }
+        const auto cs = fields::contact_statistics(ps.size(), contacts);
+        contacts_csv.row({t, cs.contact_fraction(), cs.contact_fraction_mobile(),
+                          cs.multibody_fraction(), cs.coordination(),
+                          static_cast<double>(cs.contacts), static_cast<double>(cs.wall_contacts),
+                          static_cast<double>(cs.multibody_contacts)});
+        drain_wall_sums();
+        const auto flux = fields::bulk_momentum_flux(ps, contacts, lx * ly, mass);
+        if (stress_pending.steps > 0) {
+            const double n = static_cast<double>(stress_pending.steps);
+            const auto ws =
+                fields::wall_stress(stress_pending.fx[0] / n, stress_pending.fy[0] / n,
+                                    stress_pending.fx[1] / n, stress_pending.fy[1] / n, lx);
+            auto P = [](double v) { return fields::to_paper_stress(v); };
+            stress_csv.row({t, P(ws.tau[0]), P(ws.tau[1]), P(ws.p[0]), P(ws.p[1]), P(flux.xy()),
+                            P(flux.yy()), P(flux.contact_xy), P(flux.contact_yy)});
+            if (steady && t > steady_begin + eps_t) { // interval inside the window
+                for (int side = 0; side < 2; ++side) {
+                    s_tau[side].push_back(ws.tau[side]);
+                    s_p[side].push_back(ws.p[side]);
+                }
+            }
+            stress_pending = {};
+        }
+        if (steady) {
+            s_contact.push_back(cs.contact_fraction());
+            s_contact_mobile.push_back(cs.contact_fraction_mobile());
+            s_multibody.push_back(static_cast<double>(cs.multibody_contacts));
+            s_contacts.push_back(static_cast<double>(cs.contacts));
+            s_coordination.push_back(cs.coordination());
+            s_tau_bulk.push_back(flux.xy());
+            s_p_bulk.push_back(flux.yy());
+        }
+        for (auto& w : windows)
+            if (!w.written && t >= w.t_end - eps_t) write_window(w);
+    };
 
     core::CsvWriter energy(out / "energy.csv",
                            {"t", "E_trans", "E_rot", "E_kin", "E_kin_paper", "E_spring",
@@ -102,12 +350,15 @@ int run_dem(const DemOptions& o) {
                     residual});
     };
     auto write_wall = [&] {
-        auto ws = sim.take_wall_sums();
+        drain_wall_sums();
+        const auto ws = wall_pending;
+        wall_pending = {};
         const double n = ws.steps > 0 ? static_cast<double>(ws.steps) : 1.0;
         wall.row({sim.time(), ws.fx[0] / n, ws.fy[0] / n, ws.fx[1] / n, ws.fy[1] / n,
                   ws.power[0] / n, ws.power[1] / n, sim.wall(0).velocity, sim.wall(1).velocity});
     };
     write_energy();
+    if (fopt.enabled) sample();
 
     const auto clock0 = std::chrono::steady_clock::now();
     auto last_progress = clock0;
@@ -121,10 +372,13 @@ int run_dem(const DemOptions& o) {
         std::int64_t target =
             std::min(steps_total, (sim.step_count() / energy_every + 1) * energy_every);
         if (next_snap < snapshot_steps.size()) target = std::min(target, snapshot_steps[next_snap]);
+        if (fopt.enabled)
+            target = std::min(target, (sim.step_count() / sample_every + 1) * sample_every);
         const auto a0 = std::chrono::steady_clock::now();
         sim.advance(target - sim.step_count());
         advance_seconds +=
             std::chrono::duration<double>(std::chrono::steady_clock::now() - a0).count();
+        if (fopt.enabled && sim.step_count() % sample_every == 0) sample();
         if (sim.step_count() % energy_every == 0 || sim.step_count() == steps_total) {
             write_energy();
             write_wall();
@@ -146,6 +400,15 @@ int run_dem(const DemOptions& o) {
     if (!o.quiet) std::fprintf(stderr, "\n");
     energy.close();
     wall.close();
+    for (auto& w : windows)
+        write_window(w);
+    if (fopt.enabled) {
+        contacts_csv.close();
+        stress_csv.close();
+        if (std::any_of(steady_blocks.begin(), steady_blocks.end(),
+                        [](const auto& b) { return b.samples() > 0; }))
+            write_steady_profile(out / "steady_profile.csv", steady_blocks);
+    }
     const double wall_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - clock0).count();
     const auto ke = sim.kinetic_energy();
@@ -180,6 +443,54 @@ int run_dem(const DemOptions& o) {
                           {"dissipated_normal", en.dissipated_normal},
                           {"dissipated_tangential", en.dissipated_tangential},
                           {"dissipated_sliding", en.dissipated_sliding}};
+    if (fopt.enabled) {
+        const int nb = fopt.steady_blocks;
+        json win = json::array();
+        for (const auto& w : windows)
+            win.push_back({{"time", w.time}, {"t_begin", w.t_begin}, {"t_end", w.t_end}});
+        j["fields"] = {{"sample_interval", static_cast<double>(sample_every) * dt},
+                       {"window", fopt.window},
+                       {"profile_windows", win},
+                       {"steady_window", {steady_begin, t_end}},
+                       {"steady_blocks", nb},
+                       {"slabs", slab_grid.n},
+                       {"slab_width", slab_grid.width},
+                       {"cells", {cell_grid.nx, cell_grid.y.n}},
+                       {"stress_unit", kStressUnitNote}};
+        const auto cf = fields::block_average(s_contact, nb);
+        const auto mb = fields::block_ratio(s_multibody, s_contacts, nb);
+        j["contact_fraction"] = estimate_json(cf)["mean"];
+        j["multibody_fraction"] = estimate_json(mb)["mean"];
+        j["contact_statistics"] = {
+            {"contact_fraction", estimate_json(cf)},
+            {"contact_fraction_paper", kPaperContactFraction},
+            {"contact_fraction_mobile", estimate_json(fields::block_average(s_contact_mobile, nb))},
+            {"multibody_fraction", estimate_json(mb)},
+            {"multibody_fraction_paper", kPaperMultibodyFraction},
+            {"coordination_number", estimate_json(fields::block_average(s_coordination, nb))},
+            {"window", {steady_begin, t_end}}};
+        // Steady stresses in P*; the bulk is the box-averaged momentum flux (docs/fields.md).
+        const double u = 1.0 / fields::paper_stress_unit;
+        std::vector<double> tau_mean, p_mean;
+        for (std::size_t k = 0; k < s_tau[0].size(); ++k) {
+            tau_mean.push_back(0.5 * (s_tau[0][k] + s_tau[1][k]));
+            p_mean.push_back(0.5 * (s_p[0][k] + s_p[1][k]));
+        }
+        j["steady_stress"] = {
+            {"unit", kStressUnitNote},
+            {"tau_wall_bottom", estimate_json(fields::block_average(s_tau[0], nb), u)},
+            {"tau_wall_top", estimate_json(fields::block_average(s_tau[1], nb), u)},
+            {"tau_wall", estimate_json(fields::block_average(tau_mean, nb), u)},
+            {"p_wall_bottom", estimate_json(fields::block_average(s_p[0], nb), u)},
+            {"p_wall_top", estimate_json(fields::block_average(s_p[1], nb), u)},
+            {"p_wall", estimate_json(fields::block_average(p_mean, nb), u)},
+            {"tau_bulk", estimate_json(fields::block_average(s_tau_bulk, nb), u)},
+            {"p_bulk", estimate_json(fields::block_average(s_p_bulk, nb), u)},
+            {"tau_paper_fitted", kPaperTau},
+            {"p_paper_fitted",
+             params.contact.tangential ? kPaperPressureFrictional : kPaperPressureFrictionless},
+            {"window", {steady_begin, t_end}}};
+    }
     j["config_hash"] = core::hash_hex(cfg.canonical_text());
     j["version"] = GRANSHEAR_VERSION;
     core::write_json_atomic(out / "summary.json", j);
@@ -206,11 +517,20 @@ Registrar
             sub.add_flag("--force", o->force,
                          "overwrite an output directory written by another configuration");
             sub.add_flag("--quiet,-q", o->quiet, "no progress line");
-            sub.footer("Outputs in DIR: energy.csv (t, kinetic energies, also in m U^2/2, stored "
-                       "spring energy, wall work, dissipation, balance residual), wall.csv "
-                       "(forces of the gas on each wall and wall power, averaged over each "
-                       "output interval), snapshots/t=<time>.csv (id,x,y,vx,vy,omega; load "
-                       "with numpy.loadtxt(f, delimiter=',', skiprows=1)), summary.json.");
+            sub.footer(
+                "Outputs in DIR: energy.csv (t, kinetic energies, also in m U^2/2, stored "
+                "spring energy, wall work, dissipation, balance residual), wall.csv "
+                "(forces of the gas on each wall and wall power, averaged over each "
+                "output interval), snapshots/t=<time>.csv (id,x,y,vx,vy,omega; load "
+                "with numpy.loadtxt(f, delimiter=',', skiprows=1)), summary.json.\n"
+                "Coarse-grained fields (section [fields], docs/fields.md; sampled every "
+                "fields.sample_interval = 0.1): profiles/t=<time>.csv (y from the channel centre, "
+                "nu, u_x, u_y in U/2, theta, P_xx, P_xy, P_yy in P* = (pi/4) P_sim, counts) "
+                "averaged over fields.window = 2 around fields.times = [20, 60, 380], "
+                "fields/t=<time>.csv (2D sigma x sigma cells), steady_profile.csv (the window "
+                "[fields.steady_start = t_end/2, t_end], block-averaging errors), stress.csv "
+                "(wall and bulk tau, p in P*), contacts.csv (contact and multi-body fractions, "
+                "coordination).");
             return [o] { return run_dem(*o); };
         });
 

@@ -20,6 +20,7 @@ struct EquilibriumPressure {
     double theory = 0;         // p(nu) theta
     double theory_kinetic = 0; // nu theta / 2
     double pressure_xy = 0;    // P*_xy box average (zero in equilibrium)
+    double theta_global = 0;   // <|c - <c>_box|^2> at the same samples (no local mean)
     double collisional_ratio() const { return (pressure - kinetic) / (theory - theory_kinetic); }
     double ratio() const { return pressure / theory; }
 };
@@ -44,9 +45,21 @@ inline EquilibriumPressure measure_equilibrium_pressure(int n, double nu, double
     const auto grid = fields::SlabGrid::spanning(-box.ly / 2, box.ly, 1.0, true);
     fields::SlabProfileAccumulator acc(grid, box.lx);
     const auto steps = static_cast<std::int64_t>(std::llround(t_measure / dt));
+    double theta_sum = 0;
+    int theta_samples = 0;
     for (std::int64_t s = 0; s < steps; s += sample_every) {
         sim.advance(sample_every);
         acc.add_sample(sim.particles(), sim.contacts());
+        const auto& ps = sim.particles();
+        double mx = 0, my = 0, q = 0;
+        for (std::size_t i = 0; i < ps.size(); ++i) {
+            mx += ps.vx[i];
+            my += ps.vy[i];
+            q += ps.vx[i] * ps.vx[i] + ps.vy[i] * ps.vy[i];
+        }
+        const double nn = static_cast<double>(ps.size());
+        theta_sum += q / nn - (mx * mx + my * my) / (nn * nn);
+        ++theta_samples;
     }
     const auto pr = acc.profile();
     EquilibriumPressure r;
@@ -63,6 +76,7 @@ inline EquilibriumPressure measure_equilibrium_pressure(int n, double nu, double
         pxy += pr.P_xy[k] / grid.n;
     }
     r.theta /= w;
+    r.theta_global = theta_sum / theta_samples;
     r.pressure = fields::to_paper_stress(0.5 * (pxx + pyy));
     r.kinetic = fields::to_paper_stress(0.5 * (kxx + kyy));
     r.pressure_xy = fields::to_paper_stress(pxy);

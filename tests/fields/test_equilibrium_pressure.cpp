@@ -22,15 +22,18 @@ void check(double nu, int n, double t_measure, double tolerance) {
         << "nu " << r.nu << ": P* = " << r.pressure << ", p theta = " << r.theory;
     EXPECT_NEAR(r.kinetic / r.theory_kinetic, 1.0, 1e-12); // kinetic part is n T by definition
     EXPECT_NEAR(r.pressure_xy / r.theory, 0.0, 0.02);
+    // the local-mean subtraction of the slabs removes at most a few tenths of a per cent
+    EXPECT_NEAR(r.theta / r.theta_global, 1.0, 0.01);
     const std::string tag = "nu=" + std::to_string(r.nu);
     ::testing::Test::RecordProperty(tag + "_P_measured", std::to_string(r.pressure));
     ::testing::Test::RecordProperty(tag + "_P_theory", std::to_string(r.theory));
     ::testing::Test::RecordProperty(tag + "_collisional_ratio",
                                     std::to_string(r.collisional_ratio()));
-    std::printf("equilibrium nu = %.4f: theta = %.4f  P* = %.5f (kinetic %.5f)  p(nu) theta = "
-                "%.5f  ratio %.4f  collisional ratio %.4f  P*_xy/p = %.4f\n",
-                r.nu, r.theta, r.pressure, r.kinetic, r.theory, r.ratio(), r.collisional_ratio(),
-                r.pressure_xy / r.theory);
+    std::printf(
+        "equilibrium nu = %.4f: theta = %.4f (box %.4f)  P* = %.5f (kinetic %.5f)  p(nu) theta = "
+        "%.5f  ratio %.4f  collisional ratio %.4f  P*_xy/p = %.4f\n",
+        r.nu, r.theta, r.theta_global, r.pressure, r.kinetic, r.theory, r.ratio(),
+        r.collisional_ratio(), r.pressure_xy / r.theory);
 }
 } // namespace
 
