@@ -11,6 +11,10 @@
 
 namespace gs::steady {
 
+// A dilute-centre profile that comes within this distance of nu_c before the wall "jams":
+// there is no solution from that nu(0) (both methods stop there).
+inline constexpr double jam_margin = 1e-7;
+
 struct HalfChannel {
     bool ok = false;
     std::string failure;        // why there is no monotone solution (when !ok)

@@ -92,6 +92,9 @@ enum { n_fields = 5 };
 
 struct Panel {
     double a = 0, b = 0;
+    // max over the nodes of (heating + dissipation) / |G|: the cancellation in G = heating -
+    // dissipation amplifies rounding by this factor (large near a uniform state)
+    double cancellation = 1;
     Totals start, end;
     // Node values of the t-derivatives of the totals.
     std::array<std::array<double, order>, n_fields> rate{};
@@ -120,6 +123,8 @@ class QuadratureIntegrator {
             dissipation[k] = eq_.dissipation(nu[k]);
             const double G = eq_.epsilon * heating[k] - dissipation[k];
             p.rate[0][k] = -2 * sign_ * t * F[k] * G; // dQ/dt
+            p.cancellation = std::max(p.cancellation, (eq_.epsilon * heating[k] + dissipation[k]) /
+                                                          std::max(std::abs(G), 1e-300));
         }
         double Qsum = 0;
         for (int k = 0; k < order; ++k)
@@ -204,9 +209,12 @@ class QuadratureIntegrator {
 bool close(double a, double b, double scale, double rtol) {
     return std::abs(a - b) <= rtol * (std::abs(b) + scale);
 }
-double panel_tolerance(double nu_max) {
-    return std::max(1e-12, 1e-15 * kinetic::close_packing_fraction /
-                               (kinetic::close_packing_fraction - nu_max));
+// Likewise G = heating - dissipation carries a floor ~1e-16 (heating + dissipation) / |G|.
+double panel_tolerance(double nu_max, double cancellation) {
+    return std::max(
+        {1e-12,
+         1e-15 * kinetic::close_packing_fraction / (kinetic::close_packing_fraction - nu_max),
+         1e-14 * cancellation});
 }
 
 } // namespace
@@ -234,9 +242,13 @@ HalfChannel integrate_half_channel_quadrature(const SteadyEquation& eq, double n
     }
     const double sign = G0 < 0 ? 1.0 : -1.0; // dense centre where dissipation wins
     out.centre_maximum = sign > 0;
+    // Stop at nu = 0 (never reached in practice) or at nu_c - jam_margin (a dense wall layer
+    // that jams before the wall; the shooting method uses the same margin).
     const double t_scale =
         sign > 0 ? std::sqrt(nu0) : std::sqrt(kinetic::close_packing_fraction - nu0);
-    const double t_limit = t_scale * (1 - 1e-10);
+    const double t_limit =
+        sign > 0 ? t_scale * (1 - 1e-10)
+                 : std::sqrt(std::max(kinetic::close_packing_fraction - jam_margin - nu0, 0.0));
     QuadratureIntegrator integ(eq, nu0, sign);
 
     std::vector<Panel> panels;
@@ -266,7 +278,8 @@ HalfChannel integrate_half_channel_quadrature(const SteadyEquation& eq, double n
             return out;
         }
         const Totals& e = right.end;
-        const double rtol = panel_tolerance(std::max(integ.fraction(a), integ.fraction(b)));
+        const double rtol = panel_tolerance(std::max(integ.fraction(a), integ.fraction(b)),
+                                            std::max(whole.cancellation, right.cancellation));
         const bool ok = close(whole.end.Q, e.Q, 1e-300, rtol) &&
                         close(whole.end.y, e.y, 1e-3, rtol) &&
                         close(whole.end.mass, e.mass, 1e-3 * nu0, rtol) &&

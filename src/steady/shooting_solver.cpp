@@ -24,6 +24,12 @@ struct ShootingData {
     const SteadyEquation* eq;
 };
 
+// Root: nu reaches nu_c - jam_margin (a dense wall layer jams before the wall).
+int jam_root(sunrealtype, N_Vector state, sunrealtype* g, void*) {
+    g[0] = kinetic::close_packing_fraction - jam_margin - N_VGetArrayPointer(state)[0];
+    return 0;
+}
+
 // Physics modules print nothing: CVODE's messages are dropped, its return flags reported.
 void silent_error_handler(int, const char*, const char*, char*, void*) {}
 
@@ -82,7 +88,9 @@ HalfChannel integrate_half_channel_shooting(const SteadyEquation& eq, double nu0
     // Absolute tolerances per component: nu, w, mass, J, X.
     N_Vector atol = N_VNew_Serial(5, s.ctx);
     double* at = N_VGetArrayPointer(atol);
-    const double wscale = std::abs(G0) * half_width + 1e-12;
+    // w's natural scale: heating or dissipation (not |G|, which vanishes near uniform shear)
+    const double wscale =
+        (eq.epsilon * eq.heating_per_epsilon(nu0) + eq.dissipation(nu0)) * half_width;
     at[0] = 1e-14;
     at[1] = 1e-13 * wscale;
     at[2] = 1e-14 * half_width;
@@ -95,6 +103,7 @@ HalfChannel integrate_half_channel_shooting(const SteadyEquation& eq, double nu0
     CVodeSetLinearSolver(s.mem, s.LS, s.A);
     CVodeSetMaxNumSteps(s.mem, 2000000);
     CVodeSetStopTime(s.mem, half_width);
+    if (!out.centre_maximum) CVodeRootInit(s.mem, 1, jam_root);
     CVodeSetMaxStep(s.mem, half_width / 50);
     CVodeSetInitStep(s.mem, 1e-4 * std::min(1.0, half_width));
 
@@ -109,13 +118,26 @@ HalfChannel integrate_half_channel_shooting(const SteadyEquation& eq, double nu0
     auto advance = [&](double target) -> bool {
         if (target <= t) return true;
         const int flag = CVode(s.mem, target, s.y, &t, CV_NORMAL);
+        if (flag == CV_ROOT_RETURN) {
+            out.failure = fmt::format("the profile reaches close packing nu_c = {} before the "
+                                      "wall (at y = {:.6g}, nu(0) = {:.10g})",
+                                      kinetic::close_packing_fraction, t, nu0);
+            return false;
+        }
+        if (flag < 0 && !out.centre_maximum &&
+            v[0] > kinetic::close_packing_fraction - 1e-4) { // failed while jamming
+            out.failure = fmt::format("the profile reaches close packing nu_c = {} before the "
+                                      "wall (at y = {:.6g}, nu(0) = {:.10g})",
+                                      kinetic::close_packing_fraction, t, nu0);
+            return false;
+        }
         if (flag < 0) {
             out.failure = fmt::format("CVODE failed ({}) at y = {:.6g}, nu = {:.6g}",
                                       CVodeGetReturnFlagName(flag), t, v[0]);
             return false;
         }
         // A monotone profile keeps sign(w) = -sign; w crossing zero is a turning point.
-        if (sign * v[1] > 0) {
+        if (sign * v[1] > 1e-10 * wscale) { // beyond the integration noise of w
             out.failure =
                 fmt::format("turning point before y = {:.6g} (nu = {:.6g})", target, v[0]);
             return false;
