@@ -9,6 +9,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(GRANSHEAR_NATIVE "Compile for this machine's CPU (-march=native)" ON)
 option(GRANSHEAR_TESTS "Build the tests" ON)
 option(GRANSHEAR_BENCH "Build the benchmarks" ON)
+option(GRANSHEAR_FUZZ "Build the libFuzzer targets (clang)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
@@ -41,6 +42,10 @@ if(GRANSHEAR_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+
+if(GRANSHEAR_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 if(GRANSHEAR_BENCH)

@@ -25,6 +25,19 @@ int main(int argc, char** argv) {
         auto* sub = app.add_subcommand(c.name, c.description);
         runners.emplace_back(sub, c.setup(*sub));
     }
+    if (argc > 1 && argv[1][0] != '-') {
+        bool known = false;
+        std::string names;
+        for (auto& c : registry()) {
+            known = known || c.name == argv[1];
+            names += (names.empty() ? "" : ", ") + c.name;
+        }
+        if (!known) {
+            std::fprintf(stderr, "granshear: error: unknown command '%s' (commands: %s)\n", argv[1],
+                         names.c_str());
+            return 2;
+        }
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

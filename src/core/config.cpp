@@ -1,6 +1,7 @@
 #include "core/config.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -57,10 +58,14 @@ const char* type_name(const toml::node& n) {
 } // namespace
 
 Config Config::load(const std::string& path) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+        throw InputError(fmt::format("{}: is a directory, not a configuration file", path));
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(fmt::format("{}: cannot open configuration file", path));
     std::ostringstream ss;
     ss << in.rdbuf();
+    if (in.bad()) throw InputError(fmt::format("{}: read error", path));
     return parse(ss.str(), path);
 }
 

@@ -200,6 +200,9 @@ CsvTable parse_csv(std::string_view text, const std::string& source, std::size_t
 }
 
 CsvTable read_csv(const fs::path& path, std::size_t max_line) {
+    std::error_code ec;
+    if (fs::is_directory(path, ec))
+        throw InputError(fmt::format("{}: is a directory, not a CSV file", path.string()));
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(fmt::format("{}: cannot open CSV file", path.string()));
     std::ostringstream ss;

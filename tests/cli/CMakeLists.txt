@@ -1,0 +1,1 @@
+granshear_add_test(test_bad_input SOURCES test_bad_input.cpp LIBS granshear_core)
