@@ -2,6 +2,7 @@
 #include "cli/common.hpp"
 #include "cli/dem_config.hpp"
 #include "cli/registry.hpp"
+#include "core/bytes.hpp"
 #include "core/io.hpp"
 #include "core/units.hpp"
 #include "dem/simulation.hpp"
@@ -16,8 +17,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
 
@@ -34,9 +38,27 @@ struct DemOptions {
     std::string config;
     std::string out = "out/dem";
     std::vector<std::string> sets;
+    std::string resume;
+    double interrupt_at = -1; // testing aid: behave as if SIGINT arrived at this time
     bool force = false;
     bool quiet = false;
 };
+
+// SIGINT / SIGTERM: the run writes a checkpoint at the next step boundary and exits with
+// 128 + signal.
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void on_stop_signal(int sig) {
+    g_stop_signal = sig;
+}
+
+constexpr char kRunMagic[8] = {'G', 'S', 'H', 'R', 'U', 'N', '0', '\0'};
+constexpr std::uint32_t kRunCheckpointVersion = 1;
+
+std::vector<std::uint8_t> read_binary(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(fmt::format("{}: cannot open checkpoint", path.string()));
+    return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in), {});
+}
 
 std::string time_label(double t) {
     return fmt::format("{:g}", t);
@@ -186,7 +208,30 @@ void write_steady_profile(const fs::path& path,
 }
 
 int run_dem(const DemOptions& o) {
-    auto cfg = load_config(o.config, o.sets);
+    // --resume DIR: the configuration is the one stored in the checkpoint.
+    std::vector<std::uint8_t> resume_payload;
+    std::string resume_config;
+    std::uint64_t resume_offsets[4] = {0, 0, 0, 0}; // energy, wall, contacts, stress CSV bytes
+    if (!o.resume.empty()) {
+        if (!o.config.empty() || !o.sets.empty())
+            throw InputError("--resume: takes the configuration from the checkpoint; do not give "
+                             "CONFIG or --set");
+        const fs::path ck = fs::path(o.resume) / "checkpoint.bin";
+        try {
+            resume_payload = core::unframe_blob(kRunMagic, kRunCheckpointVersion, read_binary(ck),
+                                                "run checkpoint");
+            core::ByteReader r(resume_payload.data(), resume_payload.size());
+            r.str(resume_config);
+            for (auto& v : resume_offsets)
+                r.pod(v);
+        } catch (const std::invalid_argument& e) {
+            throw InputError(fmt::format("{}: {}", ck.string(), e.what()));
+        }
+    }
+    auto cfg =
+        o.resume.empty()
+            ? load_config(o.config, o.sets)
+            : core::Config::parse(resume_config, (fs::path(o.resume) / "checkpoint.bin").string());
     auto params = dem_params_from_config(cfg);
     const double t_end = cfg.get_double("run.t_end", 380.0);
     if (!(t_end >= 0)) cfg.fail("run.t_end", "must not be negative");
@@ -195,12 +240,25 @@ int run_dem(const DemOptions& o) {
     auto snapshot_times = cfg.get_double_array("output.snapshot_times", {0, 20, 60, 380});
     for (double t : snapshot_times)
         if (t < 0) cfg.fail("output.snapshot_times", "times must not be negative");
+    const double checkpoint_interval = cfg.get_double("run.checkpoint_interval", 20.0);
+    if (!(checkpoint_interval >= 0))
+        cfg.fail("run.checkpoint_interval", "must not be negative (0: none)");
+    const double max_overlap = cfg.get_double("run.max_overlap", 0.1);
+    if (!(max_overlap > 0 && max_overlap < 1))
+        cfg.fail("run.max_overlap", "must lie in (0, 1) diameters");
     const auto fopt = field_options(cfg, t_end);
     cfg.check_all_used_in(
         {"system", "particle", "contact", "wall", "init", "neighbor", "run", "output", "fields"});
 
-    const fs::path out = o.out;
-    prepare_output_dir(out, cfg.canonical_text(), "dem", o.force);
+    const fs::path out = o.resume.empty() ? fs::path(o.out) : fs::path(o.resume);
+    const std::string config_text = o.resume.empty() ? cfg.canonical_text() : resume_config;
+    if (o.resume.empty()) prepare_output_dir(out, config_text, "dem", o.force);
+    // CSV outputs: new, or on resume continued from the checkpoint's byte offsets.
+    auto open_csv = [&](const fs::path& path, int slot, const std::vector<std::string>& columns) {
+        return o.resume.empty()
+                   ? core::CsvWriter(path, columns)
+                   : core::CsvWriter::reopen(path, columns.size(), resume_offsets[slot]);
+    };
     core::ensure_directory(out / "snapshots");
     if (fopt.enabled) {
         core::ensure_directory(out / "profiles");
@@ -251,13 +309,13 @@ int run_dem(const DemOptions& o) {
     std::vector<double> s_tau[2], s_p[2], s_tau_bulk, s_p_bulk;
     core::CsvWriter contacts_csv, stress_csv;
     if (fopt.enabled) {
-        contacts_csv = core::CsvWriter(out / "contacts.csv",
-                                       {"t", "contact_fraction", "contact_fraction_mobile",
-                                        "multibody_fraction", "coordination", "contacts",
-                                        "wall_contacts", "multibody_contacts"});
-        stress_csv = core::CsvWriter(out / "stress.csv",
-                                     {"t", "tau_bottom", "tau_top", "p_bottom", "p_top", "tau_bulk",
-                                      "p_bulk", "tau_bulk_contact", "p_bulk_contact"});
+        contacts_csv =
+            open_csv(out / "contacts.csv", 2,
+                     {"t", "contact_fraction", "contact_fraction_mobile", "multibody_fraction",
+                      "coordination", "contacts", "wall_contacts", "multibody_contacts"});
+        stress_csv = open_csv(out / "stress.csv", 3,
+                              {"t", "tau_bottom", "tau_top", "p_bottom", "p_top", "tau_bulk",
+                               "p_bulk", "tau_bulk_contact", "p_bulk_contact"});
     }
     // Wall sums are taken from the engine at every output and every sample and shared by
     // wall.csv (energy intervals) and stress.csv (sample intervals).
@@ -330,14 +388,14 @@ int run_dem(const DemOptions& o) {
             if (!w.written && t >= w.t_end - eps_t) write_window(w);
     };
 
-    core::CsvWriter energy(out / "energy.csv",
-                           {"t", "E_trans", "E_rot", "E_kin", "E_kin_paper", "E_spring",
-                            "W_wall_bottom", "W_wall_top", "D_normal", "D_tangential", "D_sliding",
-                            "balance_residual"});
-    core::CsvWriter wall(out / "wall.csv",
-                         {"t", "Fx_bottom", "Fy_bottom", "Fx_top", "Fy_top", "power_bottom",
-                          "power_top", "c_wall_bottom", "c_wall_top"});
-    const double e0 = sim.kinetic_energy().total() + sim.spring_energy();
+    core::CsvWriter energy =
+        open_csv(out / "energy.csv", 0,
+                 {"t", "E_trans", "E_rot", "E_kin", "E_kin_paper", "E_spring", "W_wall_bottom",
+                  "W_wall_top", "D_normal", "D_tangential", "D_sliding", "balance_residual"});
+    core::CsvWriter wall = open_csv(out / "wall.csv", 1,
+                                    {"t", "Fx_bottom", "Fy_bottom", "Fx_top", "Fy_top",
+                                     "power_bottom", "power_top", "c_wall_bottom", "c_wall_top"});
+    double e0 = sim.kinetic_energy().total() + sim.spring_energy(); // restored on resume
     auto write_energy = [&] {
         const auto ke = sim.kinetic_energy();
         const auto en = sim.energetics();
@@ -357,23 +415,104 @@ int run_dem(const DemOptions& o) {
         wall.row({sim.time(), ws.fx[0] / n, ws.fy[0] / n, ws.fx[1] / n, ws.fy[1] / n,
                   ws.power[0] / n, ws.power[1] / n, sim.wall(0).velocity, sim.wall(1).velocity});
     };
-    write_energy();
-    if (fopt.enabled) sample();
+    double advance_seconds = 0;
+    std::size_t next_snap = 0;
+    // A run checkpoint: the engine state, everything accumulated for the outputs, and how far
+    // each CSV file had been written (files are truncated back to that point on resume, so a
+    // resumed run writes the same bytes as an uninterrupted one).
+    auto save_checkpoint = [&] {
+        core::ByteWriter w;
+        w.str(config_text);
+        for (auto* csv : {&energy, &wall, &contacts_csv, &stress_csv})
+            w.pod(csv->flush_offset());
+        w.vec(sim.checkpoint());
+        w.pod(static_cast<std::uint64_t>(next_snap));
+        w.pod(e0);
+        w.pod(advance_seconds);
+        for (auto& win : windows) {
+            w.pod(static_cast<std::uint8_t>(win.written));
+            win.slabs.save(w);
+            win.cells.save(w);
+        }
+        for (auto& b : steady_blocks)
+            b.save(w);
+        for (auto* v : {&s_contact, &s_contact_mobile, &s_multibody, &s_contacts, &s_coordination,
+                        &s_tau[0], &s_tau[1], &s_p[0], &s_p[1], &s_tau_bulk, &s_p_bulk})
+            w.vec(*v);
+        w.pod(wall_pending);
+        w.pod(stress_pending);
+        core::write_file_atomic(out / "checkpoint.bin", [&] {
+            const auto blob = core::frame_blob(kRunMagic, kRunCheckpointVersion, w.out);
+            return std::string(blob.begin(), blob.end());
+        }());
+    };
+    if (!resume_payload.empty()) {
+        try {
+            core::ByteReader r(resume_payload.data(), resume_payload.size());
+            std::string text;
+            r.str(text);
+            std::uint64_t offsets[4];
+            for (auto& v : offsets)
+                r.pod(v);
+            std::vector<std::uint8_t> blob;
+            r.vec(blob);
+            // move-assign: the output lambdas hold a reference to *simp
+            *simp = dem::Simulation::from_checkpoint(params, blob);
+            std::uint64_t ns;
+            r.pod(ns);
+            next_snap = static_cast<std::size_t>(ns);
+            r.pod(e0);
+            r.pod(advance_seconds);
+            for (auto& win : windows) {
+                std::uint8_t written;
+                r.pod(written);
+                win.written = written != 0;
+                win.slabs.load(r);
+                win.cells.load(r);
+            }
+            for (auto& b : steady_blocks)
+                b.load(r);
+            for (auto* v :
+                 {&s_contact, &s_contact_mobile, &s_multibody, &s_contacts, &s_coordination,
+                  &s_tau[0], &s_tau[1], &s_p[0], &s_p[1], &s_tau_bulk, &s_p_bulk})
+                r.vec(*v);
+            r.pod(wall_pending);
+            r.pod(stress_pending);
+            if (!r.done()) throw std::invalid_argument("run checkpoint has trailing data");
+        } catch (const std::invalid_argument& e) {
+            throw InputError(fmt::format("{}: {}", (out / "checkpoint.bin").string(), e.what()));
+        }
+    } else {
+        write_energy();
+        if (fopt.enabled) sample();
+        while (next_snap < snapshot_steps.size() && snapshot_steps[next_snap] == 0) {
+            write_snapshot(out / "snapshots" / ("t=" + time_label(0) + ".csv"), sim);
+            ++next_snap;
+        }
+    }
+    const auto checkpoint_every =
+        checkpoint_interval > 0 ? std::max<std::int64_t>(1, std::llround(checkpoint_interval / dt))
+                                : 0;
+    g_stop_signal = 0;
+    std::signal(SIGINT, on_stop_signal);
+    std::signal(SIGTERM, on_stop_signal);
 
     const auto clock0 = std::chrono::steady_clock::now();
     auto last_progress = clock0;
-    double advance_seconds = 0;
-    std::size_t next_snap = 0;
-    while (next_snap < snapshot_steps.size() && snapshot_steps[next_snap] == 0) {
-        write_snapshot(out / "snapshots" / ("t=" + time_label(0) + ".csv"), sim);
-        ++next_snap;
-    }
     while (sim.step_count() < steps_total) {
         std::int64_t target =
             std::min(steps_total, (sim.step_count() / energy_every + 1) * energy_every);
         if (next_snap < snapshot_steps.size()) target = std::min(target, snapshot_steps[next_snap]);
         if (fopt.enabled)
             target = std::min(target, (sim.step_count() / sample_every + 1) * sample_every);
+        if (checkpoint_every > 0)
+            target = std::min(target, (sim.step_count() / checkpoint_every + 1) * checkpoint_every);
+        // Short chunks so that a signal is answered quickly.
+        target = std::min(target, sim.step_count() + 2500);
+        if (o.interrupt_at >= 0) {
+            const auto is = static_cast<std::int64_t>(std::llround(o.interrupt_at / dt));
+            if (is > sim.step_count()) target = std::min(target, is);
+        }
         const auto a0 = std::chrono::steady_clock::now();
         sim.advance(target - sim.step_count());
         advance_seconds +=
@@ -382,10 +521,44 @@ int run_dem(const DemOptions& o) {
         if (sim.step_count() % energy_every == 0 || sim.step_count() == steps_total) {
             write_energy();
             write_wall();
+            // Blow-up check: stop with the outputs so far and the last checkpoint kept.
+            const auto problem = sim.health_problem(max_overlap);
+            sim.clear_max_overlap();
+            if (!problem.empty()) {
+                energy.commit();
+                wall.commit();
+                if (fopt.enabled) {
+                    contacts_csv.commit();
+                    stress_csv.commit();
+                }
+                std::fprintf(stderr,
+                             "\ngranshear dem: stopped: %s. The outputs so far and the last "
+                             "checkpoint (if any) in %s are kept.\n",
+                             problem.c_str(), out.string().c_str());
+                return 3;
+            }
         }
         while (next_snap < snapshot_steps.size() && snapshot_steps[next_snap] == sim.step_count()) {
             write_snapshot(out / "snapshots" / ("t=" + time_label(sim.time()) + ".csv"), sim);
             ++next_snap;
+        }
+        if (o.interrupt_at >= 0 && sim.time() >= o.interrupt_at - 0.5 * dt) g_stop_signal = SIGINT;
+        if (g_stop_signal) {
+            save_checkpoint();
+            const int sig = g_stop_signal;
+            std::fprintf(stderr,
+                         "\ngranshear dem: interrupted at t = %.6g; checkpoint written, continue "
+                         "with: granshear dem --resume %s\n",
+                         sim.time(), out.string().c_str());
+            std::signal(SIGINT, SIG_DFL);
+            std::signal(SIGTERM, SIG_DFL);
+            return 128 + sig;
+        }
+        if (checkpoint_every > 0 && sim.step_count() % checkpoint_every == 0 &&
+            sim.step_count() < steps_total) {
+            save_checkpoint();
+            energy.commit(); // publish the partial results as well
+            wall.commit();
         }
         const auto now = std::chrono::steady_clock::now();
         if (!o.quiet && std::chrono::duration<double>(now - last_progress).count() > 2.0) {
@@ -397,6 +570,8 @@ int run_dem(const DemOptions& o) {
             std::fflush(stderr);
         }
     }
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
     if (!o.quiet) std::fprintf(stderr, "\n");
     energy.close();
     wall.close();
@@ -494,6 +669,8 @@ int run_dem(const DemOptions& o) {
     j["config_hash"] = core::hash_hex(cfg.canonical_text());
     j["version"] = GRANSHEAR_VERSION;
     core::write_json_atomic(out / "summary.json", j);
+    std::error_code ec;
+    fs::remove(out / "checkpoint.bin", ec); // the run is complete: nothing to resume
     if (!o.quiet)
         std::printf("dem: %lld steps of %lld particles in %.1f s (%.2f ns per particle-step, %d "
                     "thread%s); E_kin(t=%.4g) = %.6g (%.6g m U^2/2). Output in %s\n",
@@ -516,6 +693,12 @@ Registrar
                            "(repeatable)");
             sub.add_flag("--force", o->force,
                          "overwrite an output directory written by another configuration");
+            sub.add_option("--interrupt-at", o->interrupt_at,
+                           "testing aid: act as if SIGINT arrived at this simulation time "
+                           "(checkpoint, exit 130)");
+            sub.add_option("--resume", o->resume,
+                           "continue the interrupted run in DIR from DIR/checkpoint.bin (written "
+                           "every run.checkpoint_interval = 20 and on SIGINT/SIGTERM)");
             sub.add_flag("--quiet,-q", o->quiet, "no progress line");
             sub.footer(
                 "Outputs in DIR: energy.csv (t, kinetic energies, also in m U^2/2, stored "

@@ -107,6 +107,33 @@ void CsvWriter::commit() {
             fmt::format("{}: cannot rename into place: {}", path_.string(), ec.message()));
 }
 
+std::uint64_t CsvWriter::flush_offset() {
+    if (!f_) return 0;
+    std::fflush(f_);
+    return static_cast<std::uint64_t>(std::ftell(f_));
+}
+
+CsvWriter CsvWriter::reopen(const fs::path& path, std::size_t columns, std::uint64_t offset) {
+    CsvWriter w;
+    w.path_ = path;
+    w.tmp_ = path;
+    w.tmp_ += ".tmp";
+    w.ncols_ = columns;
+    std::error_code ec;
+    const auto size = fs::file_size(w.tmp_, ec);
+    if (ec || size < offset)
+        throw InputError(fmt::format("{}: missing or shorter than the checkpoint says ({} bytes); "
+                                     "cannot resume",
+                                     w.tmp_.string(), offset));
+    fs::resize_file(w.tmp_, offset, ec);
+    if (ec) throw InputError(fmt::format("{}: cannot truncate: {}", w.tmp_.string(), ec.message()));
+    w.f_ = std::fopen(w.tmp_.c_str(), "ab");
+    if (!w.f_)
+        throw InputError(
+            fmt::format("{}: cannot reopen ({})", w.tmp_.string(), std::strerror(errno)));
+    return w;
+}
+
 void CsvWriter::close() {
     if (!f_) return;
     std::fclose(f_);
@@ -208,6 +235,47 @@ CsvTable read_csv(const fs::path& path, std::size_t max_line) {
     std::ostringstream ss;
     ss << in.rdbuf();
     return parse_csv(ss.str(), path.string(), max_line);
+}
+
+} // namespace gs::core
+
+#include "core/bytes.hpp"
+
+namespace gs::core {
+
+std::vector<std::uint8_t> frame_blob(const char (&magic)[8], std::uint32_t version,
+                                     const std::vector<std::uint8_t>& payload) {
+    std::vector<std::uint8_t> out(magic, magic + 8);
+    ByteWriter h;
+    h.pod(version);
+    h.pod(static_cast<std::uint64_t>(payload.size()));
+    h.pod(fnv1a_bytes(payload.data(), payload.size()));
+    out.insert(out.end(), h.out.begin(), h.out.end());
+    out.insert(out.end(), payload.begin(), payload.end());
+    return out;
+}
+
+std::vector<std::uint8_t> unframe_blob(const char (&magic)[8], std::uint32_t version,
+                                       const std::vector<std::uint8_t>& blob, const char* what) {
+    constexpr std::size_t header = 8 + 4 + 8 + 8;
+    if (blob.size() < header || std::memcmp(blob.data(), magic, 8) != 0)
+        throw std::invalid_argument(fmt::format("not a granshear {} (bad magic)", what));
+    ByteReader hr(blob.data() + 8, header - 8);
+    std::uint32_t v;
+    std::uint64_t size, sum;
+    hr.pod(v);
+    hr.pod(size);
+    hr.pod(sum);
+    if (v != version)
+        throw std::invalid_argument(
+            fmt::format("{} format version {} (this build reads {})", what, v, version));
+    if (size != blob.size() - header)
+        throw std::invalid_argument(
+            fmt::format("{} truncated or padded: payload {} bytes, header says {}", what,
+                        blob.size() - header, size));
+    if (fnv1a_bytes(blob.data() + header, size) != sum)
+        throw std::invalid_argument(fmt::format("{} corrupted (checksum mismatch)", what));
+    return std::vector<std::uint8_t>(blob.begin() + header, blob.end());
 }
 
 } // namespace gs::core

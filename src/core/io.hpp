@@ -3,6 +3,7 @@
 // "<name>.tmp" and renamed over the target when complete.  CSV reading for profiles.
 #include "core/error.hpp"
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -35,6 +36,13 @@ class CsvWriter {
     // file is reopened in append mode) so a long run can publish partial results.
     void commit();
     void close();
+    // Flushes and returns the bytes written so far (for checkpoints).
+    std::uint64_t flush_offset();
+    // Continues a writer after an interruption: truncates "<path>.tmp" to `offset` bytes
+    // (recorded by flush_offset()) and appends from there.  Throws InputError when the
+    // file is missing or shorter than `offset`.
+    static CsvWriter reopen(const std::filesystem::path& path, std::size_t columns,
+                            std::uint64_t offset);
     std::size_t columns() const { return ncols_; }
     bool is_open() const { return f_ != nullptr; }
 

@@ -1,6 +1,8 @@
 // Checkpoints of the DEM state: magic, format version, payload size, FNV-1a checksum, payload.
 #include "dem/simulation.hpp"
 
+#include "core/bytes.hpp"
+
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -12,67 +14,9 @@
 namespace gs::dem {
 
 namespace {
-
 constexpr char kMagic[8] = {'G', 'S', 'H', 'C', 'K', 'P', 'T', '\0'};
-
-std::uint64_t fnv1a(const std::uint8_t* p, std::size_t n) {
-    std::uint64_t h = 1469598103934665603ull;
-    for (std::size_t i = 0; i < n; ++i) {
-        h ^= p[i];
-        h *= 1099511628211ull;
-    }
-    return h;
-}
-
-class Writer {
-  public:
-    template <class T>
-    void pod(const T& v) {
-        static_assert(std::is_trivially_copyable_v<T>);
-        const auto* b = reinterpret_cast<const std::uint8_t*>(&v);
-        out.insert(out.end(), b, b + sizeof(T));
-    }
-    template <class T>
-    void vec(const std::vector<T>& v) {
-        pod(static_cast<std::uint64_t>(v.size()));
-        const auto* b = reinterpret_cast<const std::uint8_t*>(v.data());
-        out.insert(out.end(), b, b + v.size() * sizeof(T));
-    }
-    std::vector<std::uint8_t> out;
-};
-
-class Reader {
-  public:
-    Reader(const std::uint8_t* p, std::size_t n) : p_(p), n_(n) {}
-    template <class T>
-    void pod(T& v) {
-        need(sizeof(T));
-        std::memcpy(&v, p_ + at_, sizeof(T));
-        at_ += sizeof(T);
-    }
-    template <class T>
-    void vec(std::vector<T>& v, std::uint64_t expect = UINT64_MAX) {
-        std::uint64_t n;
-        pod(n);
-        if (expect != UINT64_MAX && n != expect)
-            throw std::invalid_argument(
-                fmt::format("checkpoint: array of {} entries, expected {}", n, expect));
-        if (n > (n_ - at_) / sizeof(T))
-            throw std::invalid_argument("checkpoint: truncated (array runs past the end)");
-        v.resize(n);
-        std::memcpy(v.data(), p_ + at_, n * sizeof(T));
-        at_ += n * sizeof(T);
-    }
-    bool done() const { return at_ == n_; }
-
-  private:
-    void need(std::size_t k) {
-        if (k > n_ - at_) throw std::invalid_argument("checkpoint: truncated");
-    }
-    const std::uint8_t* p_;
-    std::size_t n_, at_ = 0;
-};
-
+using Writer = core::ByteWriter;
+using Reader = core::ByteReader;
 } // namespace
 
 Simulation::Simulation(const DemParams& params, RestoreTag) : p_(params) {
@@ -115,39 +59,14 @@ std::vector<std::uint8_t> Simulation::checkpoint() const {
     w.pod(max_overlap_);
     w.pod(max_overlap_particle_);
 
-    std::vector<std::uint8_t> out(kMagic, kMagic + 8);
-    Writer h;
-    h.pod(kCheckpointVersion);
-    h.pod(static_cast<std::uint64_t>(w.out.size()));
-    h.pod(fnv1a(w.out.data(), w.out.size()));
-    out.insert(out.end(), h.out.begin(), h.out.end());
-    out.insert(out.end(), w.out.begin(), w.out.end());
-    return out;
+    return core::frame_blob(kMagic, kCheckpointVersion, w.out);
 }
 
 Simulation Simulation::from_checkpoint(const DemParams& params,
                                        const std::vector<std::uint8_t>& bytes) {
-    constexpr std::size_t header = 8 + 4 + 8 + 8;
-    if (bytes.size() < header || std::memcmp(bytes.data(), kMagic, 8) != 0)
-        throw std::invalid_argument("not a granshear checkpoint (bad magic)");
-    Reader hr(bytes.data() + 8, header - 8);
-    std::uint32_t version;
-    std::uint64_t size, sum;
-    hr.pod(version);
-    hr.pod(size);
-    hr.pod(sum);
-    if (version != kCheckpointVersion)
-        throw std::invalid_argument(fmt::format(
-            "checkpoint format version {} (this build reads {})", version, kCheckpointVersion));
-    if (size != bytes.size() - header)
-        throw std::invalid_argument(
-            fmt::format("checkpoint truncated or padded: payload {} bytes, header says {}",
-                        bytes.size() - header, size));
-    if (fnv1a(bytes.data() + header, size) != sum)
-        throw std::invalid_argument("checkpoint corrupted (checksum mismatch)");
-
+    const auto payload = core::unframe_blob(kMagic, kCheckpointVersion, bytes, "checkpoint");
     Simulation sim(params, RestoreTag{});
-    Reader r(bytes.data() + header, size);
+    Reader r(payload.data(), payload.size());
     std::uint64_t n;
     r.pod(n);
     if (static_cast<std::int64_t>(n) != params.system.n_particles)

@@ -118,4 +118,18 @@ CellFields CellFieldAccumulator::fields() const {
     return f;
 }
 
+void CellFieldAccumulator::save(core::ByteWriter& w) const {
+    w.pod(grid_);
+    w.pod(diameter_);
+    w.pod(samples_);
+    w.vec(bins_);
+}
+
+void CellFieldAccumulator::load(core::ByteReader& r) {
+    r.pod(grid_);
+    r.pod(diameter_);
+    r.pod(samples_);
+    r.vec(bins_);
+}
+
 } // namespace gs::fields

@@ -4,6 +4,7 @@
 // theta = <|c - u_loc|^2> about the cell's window mean plus its gradient (least-squares fit
 // to the means of the neighbouring cells, periodic in x) times the distance from the cell's
 // centroid.  Velocities in U/2, theta = T/(U^2/8) (PAPER-NOTES 1).
+#include "core/bytes.hpp"
 #include "dem/particles.hpp"
 #include "fields/bin_moments.hpp"
 #include "fields/grid.hpp"
@@ -32,6 +33,10 @@ class CellFieldAccumulator {
     // Velocity gradient of cell (ix, iy) from its neighbours' means (zero for an empty cell).
     Tensor2 gradient(int ix, int iy) const;
     CellFields fields() const;
+
+    // Checkpoints: the complete accumulated state.
+    void save(core::ByteWriter& w) const;
+    void load(core::ByteReader& r);
 
   private:
     CellGrid grid_;

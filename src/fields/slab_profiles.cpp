@@ -110,4 +110,24 @@ SlabProfile SlabProfileAccumulator::profile() const {
     return out;
 }
 
+void SlabProfileAccumulator::save(core::ByteWriter& w) const {
+    w.pod(grid_);
+    w.pod(lx_);
+    w.pod(diameter_);
+    w.pod(mass_);
+    w.pod(samples_);
+    w.vec(bins_);
+    w.vec(virial_);
+}
+
+void SlabProfileAccumulator::load(core::ByteReader& r) {
+    r.pod(grid_);
+    r.pod(lx_);
+    r.pod(diameter_);
+    r.pod(mass_);
+    r.pod(samples_);
+    r.vec(bins_);
+    r.vec(virial_);
+}
+
 } // namespace gs::fields

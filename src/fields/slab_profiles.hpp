@@ -10,6 +10,7 @@
 //           branch over the slabs it crosses (fields/stress.hpp), simulation units.
 // The accumulator takes the particle arrays and the contact records of one instant, so tests
 // can feed it synthetic configurations.
+#include "core/bytes.hpp"
 #include "dem/particles.hpp"
 #include "dem/simulation.hpp"
 #include "fields/bin_moments.hpp"
@@ -52,6 +53,10 @@ class SlabProfileAccumulator {
     // neighbour is empty or missing, zero when both are).
     Tensor2 gradient(int k) const;
     SlabProfile profile() const;
+
+    // Checkpoints: the complete accumulated state.
+    void save(core::ByteWriter& w) const;
+    void load(core::ByteReader& r);
 
   private:
     SlabGrid grid_;

@@ -110,7 +110,10 @@ TEST(SteadyCli, WritesProfileAndSummary) {
     EXPECT_LT(j["residual"].get<double>(), 1e-6);
 
     // --epsilon: tau = -p sqrt(epsilon)
-    ASSERT_EQ(run("steady " + cfg + " --epsilon 0.000289 --out " + dir.string() + " --force"), 0);
+    // configs/paper.toml sets steady.pressure = 0.06 (rotational case): fix p = 0.1 here
+    ASSERT_EQ(run("steady " + cfg + " --set steady.pressure=0.1 --epsilon 0.000289 --out " +
+                  dir.string() + " --force"),
+              0);
     std::ifstream in2(dir / "summary.json");
     const auto j2 = nlohmann::json::parse(in2);
     EXPECT_NEAR(j2["tau"].get<double>(), -0.0017, 1e-15);
