@@ -9,6 +9,7 @@
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
@@ -97,6 +98,27 @@ void floor_pass(benchmark::State& st) {
 
 } // namespace
 
+// Scaling in N: the same area fraction and walls, L_x and Delta grown together
+// (Delta = 180 sqrt(N / 5000)); the dilute gas after 500 steps.
+void scaling(benchmark::State& st) {
+    const auto n = st.range(0);
+    const int threads = static_cast<int>(st.range(1));
+    omp_set_num_threads(threads);
+    auto p = paper(threads);
+    p.system.n_particles = n;
+    p.system.channel_width = 180.0 * std::sqrt(static_cast<double>(n) / 5000.0);
+    dem::Simulation sim(p);
+    sim.advance(500);
+    const std::int64_t chunk = 100;
+    for (auto _ : st)
+        sim.advance(chunk);
+    const double ps = static_cast<double>(st.iterations()) * chunk * static_cast<double>(n);
+    st.counters["ns_per_particle_step"] =
+        benchmark::Counter(ps * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+    st.counters["N"] = static_cast<double>(n);
+    st.counters["threads"] = threads;
+}
+
 BENCHMARK_CAPTURE(run, dilute, std::string("dilute"))
     ->Arg(1)
     ->Arg(2)
@@ -108,4 +130,9 @@ BENCHMARK_CAPTURE(run, clustered, std::string("clustered"))
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(floor_pass)->Unit(benchmark::kMicrosecond);
+BENCHMARK(scaling)
+    ->ArgsProduct({{5000, 50000, 200000, 1000000}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0);
 BENCHMARK_MAIN();

@@ -71,7 +71,7 @@ void write_snapshot(const fs::path& path, const dem::Simulation& sim) {
     for (std::size_t i = 0; i < s.size(); ++i) {
         double x = std::fmod(s.x[i], lx);
         if (x < 0) x += lx;
-        w.row({static_cast<double>(i), x, s.y[i], s.vx[i], s.vy[i], s.omega[i]});
+        w.row({static_cast<double>(sim.ids()[i]), x, s.y[i], s.vx[i], s.vy[i], s.omega[i]});
     }
     w.close();
 }

@@ -47,6 +47,8 @@ dem::DemParams dem_params_from_config(core::Config& cfg) {
     p.init.shear_profile = cfg.get_bool("init.shear_profile", p.init.shear_profile);
     p.init.max_attempts = cfg.get_int("init.max_attempts", p.init.max_attempts);
     p.neighbor.skin = cfg.get_double("neighbor.skin", p.neighbor.skin);
+    p.neighbor.sort_min_particles =
+        cfg.get_int("neighbor.sort_min_particles", p.neighbor.sort_min_particles);
 
     p.dt = cfg.get_double("run.dt", p.dt);
     const auto seed = cfg.get_int("run.seed", 1);

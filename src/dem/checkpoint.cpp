@@ -48,6 +48,7 @@ std::vector<std::uint8_t> Simulation::checkpoint() const {
     w.vec(x_build_);
     w.vec(y_build_);
     w.vec(last_forced_step_);
+    w.vec(id_);
     w.pod(en_);
     w.pod(wall_sums_);
     w.pod(power_prev_);
@@ -99,6 +100,7 @@ Simulation Simulation::from_checkpoint(const DemParams& params,
     r.vec(sim.x_build_, n);
     r.vec(sim.y_build_, n);
     r.vec(sim.last_forced_step_, n);
+    r.vec(sim.id_, n);
     r.pod(sim.en_);
     r.pod(sim.wall_sums_);
     r.pod(sim.power_prev_);

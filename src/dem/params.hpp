@@ -37,6 +37,10 @@ struct InitParams {
 
 struct NeighborParams {
     double skin = 0.4; // Verlet skin in units of sigma
+    // Systems of at least this many particles are reordered by cell at every rebuild, so
+    // that neighbours are close in memory (large N); smaller ones keep their order (and the
+    // particle index is then the particle's identity).
+    std::int64_t sort_min_particles = 20000;
 };
 
 struct DemParams {

@@ -153,6 +153,11 @@ void Simulation::place_random() {
 
 void Simulation::reset_history() {
     nl_ = NeighborList{};
+    if (id_.size() != s_.size()) {
+        id_.resize(s_.size());
+        for (std::size_t i = 0; i < id_.size(); ++i)
+            id_[i] = static_cast<std::int64_t>(i);
+    }
     wall_contacts_.clear();
     rebuild();
     first_step_ = true;
@@ -180,12 +185,92 @@ double Simulation::min_image_x(double dx) const {
     return dx - box_.lx * std::round(dx / box_.lx);
 }
 
+void Simulation::spatial_sort() {
+    const auto n = static_cast<std::int32_t>(s_.size());
+    const int ncx = std::max(1, static_cast<int>(std::floor(box_.lx / cutoff_)));
+    const int ncy = std::max(1, static_cast<int>(std::floor(box_.ly / cutoff_)));
+    const double cwx = box_.lx / ncx, cwy = box_.ly / ncy;
+    // Counting sort by cell (row-major): perm[new] = old.
+    std::vector<std::int32_t> key(n), count(static_cast<std::size_t>(ncx) * ncy + 1, 0);
+    for (std::int32_t i = 0; i < n; ++i) {
+        const int cx = std::clamp(static_cast<int>(s_.x[i] / cwx), 0, ncx - 1);
+        const int cy = std::clamp(static_cast<int>((s_.y[i] + 0.5 * box_.ly) / cwy), 0, ncy - 1);
+        key[i] = cy * ncx + cx;
+        ++count[key[i] + 1];
+    }
+    for (std::size_t c = 1; c < count.size(); ++c)
+        count[c] += count[c - 1];
+    std::vector<std::int32_t> perm(n), inv(n);
+    for (std::int32_t i = 0; i < n; ++i)
+        perm[count[key[i]]++] = i;
+    bool identity = true;
+    for (std::int32_t i = 0; i < n; ++i) {
+        inv[perm[i]] = i;
+        identity = identity && perm[i] == i;
+    }
+    if (identity) return;
+    // The contact history of touching pairs, in the new numbering.  The scalars (stretch,
+    // c_t, F_n, F_t) do not change when the roles of i and j swap (docs/dem.md).
+    struct Carried {
+        std::int32_t a, b;
+        double stretch, ct_prev, fn, ft;
+    };
+    std::vector<Carried> carried;
+    for (std::int32_t i = 0; i < n; ++i)
+        for (std::int32_t q = nl_.start[i]; q < nl_.start[i + 1]; ++q)
+            if (nl_.touching[q]) {
+                std::int32_t a = inv[i], b = inv[nl_.j[q]];
+                if (a > b) std::swap(a, b);
+                carried.push_back({a, b, nl_.stretch[q], nl_.ct_prev[q], nl_.fn[q], nl_.ft[q]});
+            }
+    std::sort(carried.begin(), carried.end(), [](const Carried& u, const Carried& v) {
+        return u.a != v.a ? u.a < v.a : u.b < v.b;
+    });
+    NeighborList kept;
+    kept.start.assign(static_cast<std::size_t>(n) + 1, 0);
+    for (const auto& c : carried) {
+        ++kept.start[c.a + 1];
+        kept.j.push_back(c.b);
+        kept.shift_x.push_back(0);
+        kept.shift_y.push_back(0);
+        kept.stretch.push_back(c.stretch);
+        kept.ct_prev.push_back(c.ct_prev);
+        kept.touching.push_back(1);
+        kept.fn.push_back(c.fn);
+        kept.ft.push_back(c.ft);
+    }
+    for (std::int32_t i = 0; i < n; ++i)
+        kept.start[i + 1] += kept.start[i];
+    nl_ = std::move(kept);
+    auto permute = [&](auto& v) {
+        auto tmp = v;
+        for (std::int32_t k = 0; k < n; ++k)
+            tmp[k] = v[perm[k]];
+        v.swap(tmp);
+    };
+    for (auto* v : {&s_.x, &s_.y, &s_.vx, &s_.vy, &s_.omega, &s_.vx_prev, &s_.vy_prev, &s_.ax_prev,
+                    &s_.ay_prev, &s_.alpha_prev, &s_.ax, &s_.ay, &s_.alpha})
+        permute(*v);
+    permute(last_forced_step_);
+    permute(id_);
+    // Wall contact keys carry the particle index.
+    const std::int64_t nw = n_wall_disks_;
+    for (auto& c : wall_contacts_) {
+        const std::int64_t i = c.key / (2 * nw), rest = c.key % (2 * nw);
+        c.key = static_cast<std::int64_t>(inv[i]) * 2 * nw + rest;
+    }
+    std::sort(wall_contacts_.begin(), wall_contacts_.end(),
+              [](const WallContact& u, const WallContact& v) { return u.key < v.key; });
+}
+
 void Simulation::rebuild() {
     const std::size_t n = s_.size();
     for (std::size_t i = 0; i < n; ++i) {
         s_.x[i] = wrap(s_.x[i], box_.lx);
         if (box_.periodic_y) s_.y[i] = wrap(s_.y[i] + 0.5 * box_.ly, box_.ly) - 0.5 * box_.ly;
     }
+    if (static_cast<std::int64_t>(n) >= p_.neighbor.sort_min_particles && !nl_.start.empty())
+        spatial_sort();
     x_build_ = s_.x;
     y_build_ = s_.y;
     nl_.build(s_.x, s_.y, box_, cutoff_);

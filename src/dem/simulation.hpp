@@ -91,6 +91,9 @@ class Simulation {
     const DemParams& params() const { return p_; }
     const Box& box() const { return box_; }
     const Particles& particles() const { return s_; }
+    // Identity (index in the initial state) of the particle at each position of the arrays;
+    // the identity map unless the system is large enough for spatial sorting.
+    const std::vector<std::int64_t>& ids() const { return id_; }
     Particles& mutable_particles() { return s_; } // tests only; call reset_history() after
     const Wall& wall(int side) const { return walls_[side]; }
     int wall_disk_count() const { return n_wall_disks_; }
@@ -115,7 +118,7 @@ class Simulation {
     // a format version and a checksum.  A simulation restored from them continues
     // bit-identically.  from_checkpoint throws std::invalid_argument with the reason for a
     // truncated, corrupted, foreign or mismatched (other N) checkpoint.
-    static constexpr std::uint32_t kCheckpointVersion = 1;
+    static constexpr std::uint32_t kCheckpointVersion = 2;
     std::vector<std::uint8_t> checkpoint() const;
     static Simulation from_checkpoint(const DemParams& params,
                                       const std::vector<std::uint8_t>& bytes);
@@ -141,6 +144,7 @@ class Simulation {
     void integrate();
     void rebuild();
     void place_random();
+    void spatial_sort();
 
     DemParams p_;
     Box box_;
@@ -153,6 +157,7 @@ class Simulation {
     std::vector<WallContact> wall_contacts_, wall_contacts_next_;
     std::vector<double> x_build_, y_build_;
     std::vector<std::int64_t> last_forced_step_; // last step at which a particle felt a force
+    std::vector<std::int64_t> id_;               // identity of the particle in each slot
     std::vector<std::vector<PairRecord>> pair_records_; // per thread, reused every step
     double cutoff_ = 0, half_skin2_ = 0;
     std::int64_t step_ = 0, rebuilds_ = 0;

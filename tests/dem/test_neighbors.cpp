@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <set>
 
 using namespace gs;
@@ -144,4 +145,44 @@ TEST(NeighborList, ForcesMatchTheAllPairsReference) {
         touched += ax[i] != 0;
     }
     EXPECT_GT(touched, 100);
+}
+
+TEST(NeighborList, SpatialSortingChangesNoPhysics) {
+    // The same gas with and without reordering by cell at every rebuild: the summation order
+    // changes, so the trajectories agree to round-off before chaos amplifies it (t = 0.05),
+    // and the contacts are those of the brute-force search throughout.
+    auto p = channel(0.3, 21);
+    auto sorted = p;
+    sorted.neighbor.sort_min_particles = 0;
+    sorted.neighbor.skin = 0.02; // many rebuilds (and sorts) within t = 0.05
+    p.neighbor.skin = 0.02;
+    dem::Simulation a(p), b(sorted);
+    for (int k = 0; k < 5; ++k) {
+        a.advance(25);
+        b.advance(25);
+        EXPECT_EQ(engine_contacts(b), brute_force_contacts(b));
+    }
+    EXPECT_GT(b.rebuilds(), 3);
+    const auto& qa = a.particles();
+    const auto& qb = b.particles();
+    bool permuted = false;
+    double worst = 0;
+    for (std::size_t slot = 0; slot < qb.size(); ++slot) {
+        const auto id = static_cast<std::size_t>(b.ids()[slot]);
+        permuted = permuted || id != slot;
+        double dx = qa.x[id] - qb.x[slot];
+        dx -= a.box().lx * std::round(dx / a.box().lx);
+        worst = std::max({worst, std::fabs(dx), std::fabs(qa.y[id] - qb.y[slot]),
+                          std::fabs(qa.vx[id] - qb.vx[slot]),
+                          std::fabs(qa.omega[id] - qb.omega[slot])});
+    }
+    EXPECT_TRUE(permuted);
+    EXPECT_LT(worst, 1e-9);
+    RecordProperty("max_deviation_sorted_vs_unsorted_t0.05", std::to_string(worst));
+    // history survives the reordering: a checkpoint of the sorted run restores bit-identically
+    auto c = dem::Simulation::from_checkpoint(sorted, b.checkpoint());
+    b.advance(200);
+    c.advance(200);
+    EXPECT_EQ(
+        std::memcmp(b.particles().x.data(), c.particles().x.data(), qb.size() * sizeof(double)), 0);
 }
