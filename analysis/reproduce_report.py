@@ -1,0 +1,858 @@
+"""Figures 2-11 of the paper from our own runs, and the report of `granshear reproduce`.
+
+Usage: reproduce_report.py DIR   (DIR as written by `granshear reproduce --out DIR`)
+
+Reads DIR/manifest.json and DIR/stages/<stage>/...; writes DIR/figures/fig*.png,
+DIR/report.md, DIR/report.html (figures embedded) and DIR/summary.json.  The numbers derived
+here (steady-state time, cluster detection, time-rescaling fit, energy balance) come from
+reproduce_methods.py; docs/reproduce.md documents them.
+"""
+import base64
+import html
+import json
+import math
+import platform
+import re
+import subprocess
+import sys
+import traceback
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.collections import EllipseCollection  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import reproduce_methods as rm  # noqa: E402
+
+PAPER = {
+    "e_bar": 0.85, "e": 0.798, "beta0": 0.769235, "cot_gamma_c": 1.56734, "slope": 1.12442,
+    "contact_fraction": 0.01014, "multibody_fraction": 0.024,
+    "p_with": 0.06, "p_without": 0.1, "tau": -0.0017, "phi": 0.20, "Phi": 0.24,
+}
+RUNS = {
+    "rot": "with tangential forces (paper's eta_n: e_bar = 0.885)",
+    "fric": "without tangential forces (paper's eta_n)",
+    "ebar085": "with tangential forces, stated e_bar = 0.85",
+}
+RUN_SHORT = {"rot": "with tangential", "fric": "without tangential", "ebar085": "e_bar = 0.85"}
+COLORS = {"rot": "C0", "fric": "C3", "ebar085": "C2"}
+PAPER_TIMES = [20.0, 60.0, 380.0]
+DPI = 110
+
+
+# ----------------------------------------------------------------------------- loading
+def read_json(path):
+    try:
+        return json.loads(Path(path).read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def read_csv(path):
+    return np.genfromtxt(path, delimiter=",", names=True)
+
+
+def time_files(folder):
+    out = {}
+    for f in Path(folder).glob("t=*.csv"):
+        m = re.match(r"t=(.+)\.csv$", f.name)
+        if m:
+            try:
+                out[float(m.group(1))] = f
+            except ValueError:
+                pass
+    return dict(sorted(out.items()))
+
+
+class Stages:
+    def __init__(self, root):
+        self.root = Path(root)
+        self.manifest = read_json(self.root / "manifest.json") or {}
+        self.info = self.manifest.get("stages", {})
+        self._cache = {}
+
+    def ok(self, name):
+        return self.info.get(name, {}).get("status") == "ok" and (self.root / "stages" / name).is_dir()
+
+    def dir(self, name):
+        return self.root / "stages" / name
+
+    def summary(self, name):
+        return read_json(self.dir(name) / "summary.json") if self.ok(name) else None
+
+    def profiles(self, name):
+        key = ("profiles", name)
+        if key not in self._cache:
+            self._cache[key] = {t: read_csv(f) for t, f in time_files(self.dir(name) / "profiles").items()} \
+                if self.ok(name) else {}
+        return self._cache[key]
+
+    def csv(self, name, file):
+        key = (name, file)
+        if key not in self._cache:
+            p = self.dir(name) / file
+            self._cache[key] = read_csv(p) if self.ok(name) and p.exists() else None
+        return self._cache[key]
+
+
+def fmt(x, digits=3):
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return "n/a"
+    if isinstance(x, (int, np.integer)):
+        return str(x)
+    if x != 0 and (abs(x) < 1e-3 or abs(x) >= 1e4):
+        return f"{x:.{digits}e}"
+    return f"{x:.{digits}g}" if abs(x) < 1 else f"{x:.{max(digits, 4)}g}"
+
+
+def pct(x, digits=3):
+    return "n/a" if x is None else f"{100 * x:.{digits}g} %"
+
+
+# ----------------------------------------------------------------------------- analysis
+def analyse(S):
+    """All derived numbers (the report's table and summary.json)."""
+    A = {"runs": {}}
+    mode = S.manifest.get("mode", "full")
+    A["mode"] = mode
+    dem_settings = S.manifest.get("settings", {}).get("dem", {})
+    for key in RUNS:
+        name = "dem_" + key
+        s = S.summary(name)
+        if s is None:
+            A["runs"][key] = {"status": S.info.get(name, {}).get("status", "missing")}
+            continue
+        r = {"status": "ok", "sim_time": s.get("sim_time"), "wall_seconds": s.get("wall_seconds"),
+             "ns_per_particle_step": s.get("ns_per_particle_step"), "e_bar_model": s.get("e_bar_model"),
+             "eta_n": s.get("eta_n"), "final_energy_paper_units": s.get("final_energy_paper_units")}
+        cs = s.get("contact_statistics", {})
+        r["contact_fraction"] = cs.get("contact_fraction", {}).get("mean")
+        r["contact_fraction_err"] = cs.get("contact_fraction", {}).get("standard_error")
+        r["multibody_fraction"] = cs.get("multibody_fraction", {}).get("mean")
+        r["multibody_fraction_err"] = cs.get("multibody_fraction", {}).get("standard_error")
+        r["steady_window"] = cs.get("window") or s.get("fields", {}).get("steady_window")
+        contacts = S.csv(name, "contacts.csv")
+        if contacts is not None:
+            early = contacts["t"] <= 5.0
+            r["contact_fraction_t0_5"] = float(contacts["contact_fraction"][early].mean())
+            mb = contacts["multibody_contacts"][early].sum()
+            tot = contacts["contacts"][early].sum()
+            r["multibody_fraction_t0_5"] = float(mb / tot) if tot > 0 else None
+        ss = s.get("steady_stress", {})
+        r["p_wall"] = ss.get("p_wall", {}).get("mean")
+        r["p_wall_err"] = ss.get("p_wall", {}).get("standard_error")
+        r["tau_wall"] = ss.get("tau_wall", {}).get("mean")
+        r["tau_wall_err"] = ss.get("tau_wall", {}).get("standard_error")
+        # steady state and cluster
+        energy = S.csv(name, "energy.csv")
+        profs = S.profiles(name)
+        ptab = {t: (p["y"], p["nu"]) for t, p in profs.items()}
+        t_end = float(s.get("sim_time", dem_settings.get("t_end", 0)))
+        st = rm.steady_state_time(energy["t"], energy["E_kin"], ptab, t_end) if energy is not None else None
+        r["steady_state"] = st
+        clusters = {t: rm.central_cluster(p["y"], p["nu"]) for t, p in profs.items()}
+        r["cluster_by_time"] = {f"{t:g}": c for t, c in clusters.items()}
+        first = next((t for t, c in clusters.items() if c["compact_central_cluster"]), None)
+        r["first_compact_central_cluster"] = first
+        r["cluster_at_380"] = clusters.get(380.0)
+        sp = S.csv(name, "steady_profile.csv")
+        if sp is not None:
+            r["steady_profile_cluster"] = rm.central_cluster(sp["y"], sp["nu"])
+            r["theta_centre_steady"] = float(sp["theta"][np.abs(sp["y"]) <= 2].mean())
+        A["runs"][key] = r
+
+    # collisions
+    c = S.summary("collide")
+    if c:
+        A["collide"] = {k: c.get(k) for k in ("e_bar_analytic", "e_bar_measured", "beta0_analytic",
+                                              "beta0_measured", "beta0_measured_with_mu", "cot_gamma_c",
+                                              "walton_slope", "e_yoon_jenkins", "contact_duration_analytic",
+                                              "e_wall_analytic")}
+    c2 = S.summary("collide_ebar085")
+    if c2:
+        A["collide_ebar085"] = {k: c2.get(k) for k in ("e_bar_analytic", "e_bar_measured", "e_yoon_jenkins",
+                                                        "beta0_analytic", "cot_gamma_c")}
+
+    # steady theory
+    A["steady"] = {}
+    for key in RUNS:
+        for variant in ("paper", "fit", "measured", "jj"):
+            name = f"steady_{key}_{variant}"
+            if name not in S.info:
+                continue
+            s = S.summary(name)
+            entry = {"status": S.info[name].get("status"), "exit_code": S.info[name].get("exit_code")}
+            if s:
+                entry.update({k: s.get(k) for k in ("p", "tau", "e", "epsilon", "shape", "nu_center", "nu_wall",
+                                                    "theta_center", "theta_wall", "u_x_wall", "cluster_width")})
+                entry["energy_balance"] = rm.energy_balance(s)
+                if "fit" in s:
+                    f = s["fit"]
+                    entry["fit"] = {k: f.get(k) for k in ("p", "p_error", "tau", "tau_error", "chi2_per_dof",
+                                                          "rms_nu", "rms_theta", "rms_u_x", "start_p", "start_tau")}
+            else:
+                log = S.root / "logs" / f"{name}.log"
+                entry["log_tail"] = log.read_text()[-600:] if log.exists() else ""
+            A["steady"][name] = entry
+
+    # hydro
+    A["hydro"] = {}
+    hs = S.manifest.get("settings", {}).get("hydro", {})
+    dem_rot = {t: (p["y"], p["nu"]) for t, p in S.profiles("dem_rot").items()}
+    targets = [t for t in hs.get("rescale_targets", []) if t in dem_rot]
+    for model in ("full", "simplified"):
+        name = "hydro_" + model
+        s = S.summary(name)
+        entry = {"status": S.info.get(name, {}).get("status", "missing")}
+        if s:
+            hp = {t: (p["y"], p["nu"]) for t, p in S.profiles(name).items()}
+            attempts = S.info[name].get("attempts", [])
+            entry.update({"integrator": s.get("integrator"), "status_run": s.get("status"),
+                          "restitution": s.get("restitution"), "wall_seconds": s.get("wall_seconds"),
+                          "attempts": [a.get("exit_code") for a in attempts]})
+            for t in PAPER_TIMES:
+                if t in S.profiles(name):
+                    p = S.profiles(name)[t]
+                    entry[f"cluster_t{t:g}"] = rm.central_cluster(p["y"], p["nu"])
+            entry["rescaling"] = rm.fit_time_rescaling(dem_rot, hp, 20.0, targets,
+                                                       np.array(hs.get("rescale_grid", [1.0])))
+        A["hydro"][name] = entry
+    return A
+
+
+# ----------------------------------------------------------------------------- figures
+def label_times(times):
+    return ", ".join(f"{t:g}" for t in times)
+
+
+def paper_times(profs, quick):
+    have = sorted(profs)
+    if quick:
+        return [t for t in have if t in (20.0, 30.0)]
+    return [t for t in PAPER_TIMES if t in profs]
+
+
+def fig_configurations(S, out, quick):
+    snaps = time_files(S.dir("dem_rot") / "snapshots")
+    want = [0, 5, 20, 30] if quick else [0, 20, 60, 120, 380, 1000, 2000, 3000]
+    times = [t for t in want if t in snaps]
+    if not times:
+        raise RuntimeError("no snapshots of dem_rot")
+    s = S.summary("dem_rot")
+    lx, half = s["box_lx"], 0.5 * s["box_ly"]
+    ncol = 4
+    nrow = math.ceil(len(times) / ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(3.0 * ncol, 3.1 * nrow), squeeze=False)
+    for ax, t in zip(axes.flat, times):
+        d = np.loadtxt(snaps[t], delimiter=",", skiprows=1)
+        xy = d[:, 1:3]
+        ec = EllipseCollection(np.ones(len(xy)), np.ones(len(xy)), np.zeros(len(xy)), units="xy",
+                               offsets=xy, offset_transform=ax.transData, facecolors="k", edgecolors="none")
+        ax.add_collection(ec)
+        for yw in (-half, half):
+            ax.axhline(yw, color="C1", lw=1.5)
+        ax.set_xlim(0, lx)
+        ax.set_ylim(-half - 1, half + 1)
+        ax.set_aspect("equal")
+        ax.set_title(f"t = {t:g}", fontsize=9)
+        ax.tick_params(labelsize=7)
+    for ax in list(axes.flat)[len(times):]:
+        ax.axis("off")
+    fig.suptitle("Fig. 2: particle configurations, DEM with tangential forces (x, y in $\\sigma$)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(out, dpi=DPI)
+    plt.close(fig)
+    return (f"Particle configurations of the DEM run with tangential forces at t = {label_times(times)} "
+            "(units 2 sigma/U); disks drawn at their diameter, wall lines in orange. Top wall moves to +x.")
+
+
+def fig_configurations_late(S, out, quick):
+    rows = [k for k in RUNS if S.ok("dem_" + k)]
+    times = [20, 30] if quick else [380, 3000]
+    fig, axes = plt.subplots(len(rows), len(times), figsize=(3.2 * len(times), 3.2 * len(rows)), squeeze=False)
+    for i, k in enumerate(rows):
+        snaps = time_files(S.dir("dem_" + k) / "snapshots")
+        s = S.summary("dem_" + k)
+        lx, half = s["box_lx"], 0.5 * s["box_ly"]
+        for j, t in enumerate(times):
+            ax = axes[i, j]
+            if t not in snaps:
+                ax.axis("off")
+                continue
+            d = np.loadtxt(snaps[t], delimiter=",", skiprows=1)
+            ec = EllipseCollection(np.ones(len(d)), np.ones(len(d)), np.zeros(len(d)), units="xy",
+                                   offsets=d[:, 1:3], offset_transform=ax.transData, facecolors=COLORS[k],
+                                   edgecolors="none")
+            ax.add_collection(ec)
+            ax.set_xlim(0, lx)
+            ax.set_ylim(-half - 1, half + 1)
+            ax.set_aspect("equal")
+            ax.set_title(f"{RUN_SHORT[k]}, t = {t:g}", fontsize=8)
+            ax.tick_params(labelsize=7)
+    fig.tight_layout()
+    fig.savefig(out, dpi=DPI)
+    plt.close(fig)
+    return (f"Configurations of the three DEM runs at t = {label_times(times)}: with tangential forces "
+            "(paper eta_n), without, and with the stated e_bar = 0.85.")
+
+
+def fig_energy(S, out, quick, A):
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    for k in RUNS:
+        e = S.csv("dem_" + k, "energy.csv")
+        if e is None:
+            continue
+        sel = e["t"] <= 380
+        axes[0].plot(e["t"][sel], e["E_kin_paper"][sel], color=COLORS[k], lw=1, label=RUN_SHORT[k])
+        axes[1].loglog(np.maximum(e["t"], 0.1), e["E_kin_paper"], color=COLORS[k], lw=1, label=RUN_SHORT[k])
+        st = A["runs"].get(k, {}).get("steady_state") or {}
+        if st.get("t_steady"):
+            axes[1].axvline(st["t_steady"], color=COLORS[k], ls="--", lw=0.8)
+        if st.get("t_energy_steady"):
+            axes[1].axvline(st["t_energy_steady"], color=COLORS[k], ls=":", lw=0.8)
+        cl = A["runs"].get(k, {}).get("cluster_by_time", {})
+        ts = sorted(float(t) for t in cl)
+        axes[2].plot(ts, [cl[f"{t:g}"]["nu_max"] for t in ts], "o-", ms=3, color=COLORS[k], label=f"{RUN_SHORT[k]}: max")
+        axes[2].plot(ts, [cl[f"{t:g}"]["nu_centre"] for t in ts], "s--", ms=3, mfc="none", color=COLORS[k],
+                     label=f"{RUN_SHORT[k]}: |y| < 2")
+    axes[0].set_xlabel("t  [2σ/U]")
+    axes[0].set_ylabel("E  [m U²/2]")
+    axes[0].set_title("(a) as in the paper, t ≤ 380", fontsize=9)
+    axes[0].set_ylim(bottom=0)
+    axes[0].legend(fontsize=8)
+    axes[1].set_xlabel("t  [2σ/U]")
+    axes[1].set_ylabel("E  [m U²/2]")
+    axes[1].set_title("(b) whole run; dashed: steady state, dotted: energy steady", fontsize=9)
+    axes[2].axhline(rm.CLUSTER_NU, color="gray", lw=0.8, ls=":")
+    axes[2].set_xlabel("t  [2σ/U]")
+    axes[2].set_ylabel("ν of the 1σ slab profile")
+    axes[2].set_title("(c) densest slab and centre", fontsize=9)
+    axes[2].legend(fontsize=6)
+    fig.tight_layout()
+    fig.savefig(out, dpi=DPI)
+    plt.close(fig)
+    return ("Fig. 3: total kinetic energy E(t) = sum (m c^2 + I w^2)/2 in units m U^2/2 (a: t <= 380 as in the paper; "
+            "b: the whole run, log-log, with the detected steady-state times); (c) our addition: the densest 1-sigma "
+            "slab and the centre of the coarse-grained nu profiles against time.")
+
+
+def fig_uy(S, out, quick):
+    profs = S.profiles("dem_rot")
+    times = [t for t in ((30.0,) if quick else (60.0, 380.0)) if t in profs]
+    fig, axes = plt.subplots(1, len(times), figsize=(5 * len(times), 3.5), squeeze=False)
+    for ax, t, lab in zip(axes[0], times, "ab"):
+        p = profs[t]
+        ax.plot(p["y"], p["u_y"], "o", mfc="none", ms=3, color="C0", label="with tangential")
+        pf = S.profiles("dem_fric").get(t)
+        if pf is not None:
+            ax.plot(pf["y"], pf["u_y"], ".", ms=3, color="C3", alpha=0.6, label="without")
+        ax.axhline(0, color="gray", lw=0.5)
+        ax.set_xlabel("y  [σ]")
+        ax.set_ylabel("$u_y$  [U/2]")
+        ax.set_title(f"({lab}) t = {t:g}", fontsize=9)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out, dpi=DPI)
+    plt.close(fig)
+    return (f"Fig. 4: DEM u_y profiles (1-sigma slabs, averaged over t +- 1) at t = {label_times(times)}, "
+            "units U/2.")
+
+
+def poly(coeffs, powers, y):
+    return sum(c * y ** k for c, k in zip(coeffs, powers))
+
+
+def fig_init(S, out, quick):
+    p = S.profiles("dem_rot").get(20.0)
+    fit = read_json(S.dir("hydro_full") / "init_fit.json") if S.ok("hydro_full") else None
+    if p is None:
+        raise RuntimeError("no DEM profile at t = 20")
+    fig, axes = plt.subplots(1, 4, figsize=(15, 3.4))
+    yy = np.linspace(-90, 90, 361)
+    for ax, q, lab in zip(axes, ("nu", "theta", "u_x", "u_y"), ("ν", "θ", "$u_x$", "$u_y$")):
+        ax.plot(p["y"], p[q], "o", mfc="none", ms=3, color="k", label="DEM t = 20")
+        if fit:
+            f = fit["fit"][q]
+            ax.plot(yy, poly(f["coefficients"], f["powers"], yy), "-", color="C0",
+                    label=f"fit, powers {','.join(map(str, f['powers']))}")
+        ax.set_xlabel("y  [σ]")
+        ax.set_ylabel(lab)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out, dpi=DPI)
+    plt.close(fig)
+    return ("Fig. 5: initial condition of the hydrodynamics (solid lines: least-squares polynomials, even powers "
+            "up to y^6 for nu and theta, odd up to y^5 for u_x and u_y) and the DEM with tangential forces at "
+            "t = 20 (open circles). Units: y in sigma, theta in U^2/8, u in U/2.")
+
+
+def rescaled_time(A, model, td):
+    r = (A["hydro"].get("hydro_" + model) or {}).get("rescaling")
+    if not r:
+        return None, None
+    return r["s"], 20.0 + r["s"] * (td - 20.0)
+
+
+def nearest(d, t):
+    if not d:
+        return None, None
+    k = min(d, key=lambda x: abs(x - t))
+    return k, d[k]
+
+
+def fig_nu_hydro(S, out, quick, A):
+    dem = S.profiles("dem_rot")
+    hyd = S.profiles("hydro_full")
+    times = paper_times(dem, quick)
+    fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    for i, t in enumerate(times):
+        col = f"C{i}"
+        ax.plot(dem[t]["y"], dem[t]["nu"], "o", mfc="none", ms=3, color=col, label=f"DEM t = {t:g}")
+        if t in hyd:
+            ax.plot(hyd[t]["y"], hyd[t]["nu"], "-", color=col, label=f"hydro t = {t:g}")
+        s, th = rescaled_time(A, "full", t)
+        if th is not None and t > 20:
+            k, h = nearest(hyd, th)
+            ax.plot(h["y"], h["nu"], "--", color=col, lw=1, label=f"hydro t = {k:g} (rescaled, s = {s:.3g})")
+    ax.set_xlabel("y  [σ]")
+    ax.set_ylabel("ν")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out, dpi=DPI)
+    plt.close(fig)
+    return (f"Fig. 6: area fraction nu(y) of the DEM with tangential forces (open circles) at t = {label_times(times)} "
+            "(the paper's labels 1, 3, 5) and of the full hydrodynamic equations started from the fit at t = 20 "
+            "(solid: same time; dashed: at the rescaled time 20 + s (t - 20) with the fitted factor s).")
+
+
+def fig_hydro_fields(S, out, quick, A):
+    dem = S.profiles("dem_rot")
+    hyd = S.profiles("hydro_full")
+    times = paper_times(dem, quick)
+    fig, axes = plt.subplots(1, 3, figsize=(15, 3.8))
+    for ax, q, lab in zip(axes, ("theta", "u_x", "u_y"), ("θ", "$u_x$", "$u_y$")):
+        for i, t in enumerate(times):
+            if t in hyd:
+                ax.plot(hyd[t]["y"], hyd[t][q], "-", color=f"C{i}", label=f"hydro t = {t:g}")
+        if q != "u_y":
+            for t, mk, mfc in ((20.0, "s", None), (times[1] if len(times) > 1 else None, "o", "none")):
+                if t in dem:
+                    ax.plot(dem[t]["y"], dem[t][q], mk, ms=3, mfc=mfc, color="k", label=f"DEM t = {t:g}")
+        ax.set_xlabel("y  [σ]")
+        ax.set_ylabel(lab)
+        if q == "theta":
+            ax.set_yscale("log")
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out, dpi=DPI)
+    plt.close(fig)
+    return (f"Fig. 7: temperature (a, log scale), u_x (b) and u_y (c) of the full hydrodynamics at t = "
+            f"{label_times(times)} (solid lines); DEM at t = 20 (filled squares) and t = {times[1] if len(times) > 1 else ''} "
+            "(open circles); as in the paper, no DEM u_y in (c).")
+
+
+def fig_simplified(S, out, quick):
+    hyd = S.profiles("hydro_simplified")
+    full = S.profiles("hydro_full")
+    times = paper_times(S.profiles("dem_rot"), quick)
+    fig, axes = plt.subplots(1, 4, figsize=(16, 3.6))
+    for ax, q, lab in zip(axes, ("nu", "theta", "u_x", "u_y"), ("ν", "θ", "$u_x$", "$u_y$")):
+        for i, t in enumerate(times):
+            if t in hyd:
+                ax.plot(hyd[t]["y"], hyd[t][q], "-", color=f"C{i}", label=f"simplified t = {t:g}")
+            if t in full:
+                ax.plot(full[t]["y"], full[t][q], ":", color=f"C{i}", lw=0.9, label=f"full t = {t:g}")
+        ax.set_xlabel("y  [σ]")
+        ax.set_ylabel(lab)
+        if q == "theta":
+            ax.set_yscale("log")
+        ax.legend(fontsize=6)
+    fig.tight_layout()
+    fig.savefig(out, dpi=DPI)
+    plt.close(fig)
+    return (f"Fig. 8: the simplified model (simple1-simple4 as corrected in docs/hydro.md), nu, theta (log), u_x, u_y "
+            f"at t = {label_times(times)} (solid), from the same initial condition; dotted: the full model.")
+
+
+STEADY_STYLE = {"paper": ("-", "k", "paper's p, τ"), "fit": ("-", "C0", "fitted to our DEM"),
+                "measured": ("--", "C3", "measured at our walls"), "jj": (":", "C2", "Johnson-Jackson closure")}
+
+
+def fig_steady(S, out, quick, A, key):
+    sp = S.csv("dem_" + key, "steady_profile.csv")
+    if sp is None:
+        raise RuntimeError(f"no steady profile of dem_{key}")
+    fig, axes = plt.subplots(1, 3, figsize=(15, 3.9))
+    for ax, q, lab in zip(axes, ("nu", "theta", "u_x"), ("ν", "θ", "$u_x$")):
+        err = sp[q + "_err"] if q + "_err" in sp.dtype.names else None
+        ax.errorbar(sp["y"], sp[q], yerr=err, fmt="o", mfc="none", ms=3, color="k", elinewidth=0.5,
+                    label="DEM (steady window)")
+        for variant, (ls, col, lab2) in STEADY_STYLE.items():
+            name = f"steady_{key}_{variant}"
+            if not S.ok(name):
+                continue
+            th = read_csv(S.dir(name) / "steady.csv")
+            st = A["steady"][name]
+            ax.plot(th["y"], th[q], ls, color=col, lw=1.2,
+                    label=f"{lab2}: p = {fmt(st['p'], 2)}, τ = {fmt(st['tau'], 2)}, e = {st['e']:.3f}")
+        ax.set_xlabel("y  [σ]")
+        ax.set_ylabel(lab)
+        if q == "theta":
+            ax.set_yscale("log")
+        if q == "nu":
+            ax.set_ylim(0, 0.85)
+    axes[0].legend(fontsize=6, loc="upper right")
+    fig.tight_layout()
+    fig.savefig(out, dpi=DPI)
+    plt.close(fig)
+    win = (A["runs"].get(key) or {}).get("steady_window")
+    missing = [v for v in STEADY_STYLE if f"steady_{key}_{v}" in S.info and not S.ok(f"steady_{key}_{v}")]
+    num = {"fric": "9", "rot": "10", "ebar085": "10b"}[key]
+    txt = (f"Fig. {num}: steady-state theory (lines) against the DEM {RUNS[key]} (open circles, block errors; "
+           f"steady window t = {win[0]:g}-{win[1]:g}) for nu (a), theta (b, log scale) and u_x (c). "
+           "Theory: the paper's fitted p and tau with the paper's e; p, tau fitted to our profile; p, tau measured "
+           "at our walls; and the Johnson-Jackson closure (phi = 0.20, Phi = 0.24), the last three with the e of "
+           "our contact law." if win else "")
+    if missing:
+        txt += " No steady solution (stage failed): " + ", ".join(missing) + "."
+    return txt
+
+
+def fig_beta(S, out, quick):
+    d = S.csv("collide", "beta_vs_gamma.csv")
+    s = S.summary("collide")
+    if d is None:
+        raise RuntimeError("no collide output")
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    o = np.argsort(d["cot_gamma"])
+    ax.plot(d["cot_gamma"][o], d["beta_walton"][o], "-", color="k", label="Walton, our model β₀, slope")
+    xs = np.linspace(0, 4, 400)
+    bp = np.where(xs < PAPER["cot_gamma_c"], -1 + PAPER["slope"] * xs, PAPER["beta0"])
+    ax.plot(xs, bp, ":", color="gray", label="Walton, the paper's β₀ = 0.7692, slope 1.1244")
+    ax.plot(d["cot_gamma"], d["beta_measured"], "o", mfc="none", label=f"DEM, μ = 0.2, speed {s['impact_speed']:g}")
+    ax.plot(d["cot_gamma"], d["beta_measured_slow"], "x", ms=4, label="DEM, speed/100")
+    ax.set_xlim(0, 4)
+    ax.set_ylim(-1.05, 1.0)
+    ax.set_xlabel("cot γ")
+    ax.set_ylabel("β")
+    ax.legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    fig.savefig(out, dpi=DPI)
+    plt.close(fig)
+    return ("Fig. 11: tangential restitution beta against cot gamma: Walton's two branches with our model's beta_0 and "
+            "slope (solid) and with the paper's numbers (dotted), and the binary collisions of our DEM contact code "
+            "(circles: impact speed U, crosses: U/100).")
+
+
+# ----------------------------------------------------------------------------- report
+def table_rows(A):
+    rows = []
+    c = A.get("collide") or {}
+    c2 = A.get("collide_ebar085") or {}
+    runs = A["runs"]
+
+    def per_run(fn):
+        parts = []
+        for k in RUNS:
+            r = runs.get(k) or {}
+            if r.get("status") != "ok":
+                parts.append(f"{RUN_SHORT[k]}: not run")
+                continue
+            parts.append(f"{RUN_SHORT[k]}: {fn(r)}")
+        return "; ".join(parts)
+
+    rows.append(("e_bar (normal restitution)", "0.85",
+                 f"{fmt(c.get('e_bar_analytic'), 5)} model, {fmt(c.get('e_bar_measured'), 5)} measured (paper's eta_n); "
+                 f"{fmt(c2.get('e_bar_analytic'), 4)} in the e_bar = 0.85 run",
+                 "the paper's eta_n = 3 U/sigma gives 0.885, not 0.85 (PAPER-NOTES 2)"))
+    rows.append(("e (Yoon-Jenkins)", "0.798",
+                 f"{fmt(c.get('e_yoon_jenkins'), 4)} from our e_bar; {fmt(c2.get('e_yoon_jenkins'), 4)} from 0.85",
+                 "the theory fed with our DEM uses the e of our contact law; e = e_bar without tangential forces"))
+    rows.append(("beta_0", "0.769235",
+                 f"{fmt(c.get('beta0_analytic'), 5)} model; {fmt(c.get('beta0_measured'), 5)} measured (sticking, slow); "
+                 f"{fmt(c.get('beta0_measured_with_mu'), 4)} with mu = 0.2 at 5 deg",
+                 "docs/collisions.md"))
+    rows.append(("cot gamma_c", "1.56734", fmt(c.get("cot_gamma_c"), 6), "(1 + beta_0)/(mu (1 + e_bar) A)"))
+    rows.append(("Walton slope mu (1 + e_bar) A", "1.12442", fmt(c.get("walton_slope"), 6), ""))
+    rows.append(("contact fraction (steady)", "1.014 %",
+                 per_run(lambda r: f"{pct(r['contact_fraction'])} +- {pct(r['contact_fraction_err'], 2)} "
+                                   f"(t <= 5: {pct(r.get('contact_fraction_t0_5'))})"),
+                 "steady window of each run; our gas is much colder than the paper's fit implies"))
+    rows.append(("multi-body fraction of contacts", "2.4 %",
+                 per_run(lambda r: f"{pct(r['multibody_fraction'])} +- {pct(r['multibody_fraction_err'], 2)} "
+                                   f"(t <= 5: {pct(r.get('multibody_fraction_t0_5'))})"),
+                 "ratio estimator over the steady window"))
+
+    def centre(r):
+        sc = r.get("steady_profile_cluster") or {}
+        return f"nu(|y|<2) = {fmt(sc.get('nu_centre'))}, max {fmt(sc.get('nu_max'))} at y = {fmt(sc.get('y_of_max'))}"
+    rows.append(("nu at the cluster centre (DEM steady profile)", "near close packing (theory ~0.80)", per_run(centre),
+                 "slab profile averaged over x and the steady window"))
+
+    def cluster(r):
+        f = r.get("first_compact_central_cluster")
+        c380 = r.get("cluster_at_380") or {}
+        s = f"first at t = {f:g}" if f is not None else "none by the end of the run"
+        if c380:
+            s += f" (at t = 380 densest slab nu = {fmt(c380.get('nu_max'))} at y = {fmt(c380.get('y_of_max'))})"
+        return s
+    rows.append(("compact central cluster (nu > 0.6 over >= 5 sigma, |centre| <= 30)", "yes, by t = 380 (Fig. 2)",
+                 per_run(cluster), "from the 1-sigma slab profiles every 100 time units"))
+
+    def steady(r):
+        st = r.get("steady_state") or {}
+        if st.get("reason") and not st.get("candidates"):
+            return st["reason"]
+        te = st.get("t_energy_steady")
+        ts = st.get("t_steady")
+        s = f"energy from t = {te:g}" if te is not None else "energy: not steady"
+        s += f", profiles and energy from t = {ts:g}" if ts is not None else f", not steady by t = {st.get('t_end'):g}"
+        return s
+    rows.append(("time to the steady state", "energy relaxes 'quickly'; Figs. 9-10 treat t = 380 as steady",
+                 per_run(steady), "block vs final-state drift, docs/reproduce.md"))
+
+    def steady_entry(key, variant):
+        return A["steady"].get(f"steady_{key}_{variant}") or {}
+
+    def fitted(key):
+        e = steady_entry(key, "fit")
+        if e.get("status") != "ok":
+            return f"{RUN_SHORT[key]}: no fit ({e.get('status', 'not run')})"
+        f = e["fit"]
+        return (f"{RUN_SHORT[key]}: p = {fmt(f['p'])} +- {fmt(f['p_error'], 2)}, tau = {fmt(f['tau'])} +- "
+                f"{fmt(f['tau_error'], 2)} (chi2/dof {fmt(f['chi2_per_dof'], 3)}, e = {e['e']:.3f})")
+    rows.append(("fitted p, tau (steady theory to DEM)", "p = 0.06 (with), 0.1 (without); tau = -0.0017",
+                 "; ".join(fitted(k) for k in RUNS), "P* = P/(rho_p U^2/4); least squares on nu, theta, u_x"))
+
+    def measured(r):
+        return (f"p = {fmt(r['p_wall'])} +- {fmt(r['p_wall_err'], 2)}, tau = {fmt(r['tau_wall'])} +- "
+                f"{fmt(r['tau_wall_err'], 2)}")
+    rows.append(("measured p, tau (DEM walls)", "'p measured is smaller than the fit' (no value)", per_run(measured),
+                 "wall force per length in P*, steady window"))
+
+    def balance(key, variant):
+        e = steady_entry(key, variant)
+        b = e.get("energy_balance")
+        if not b:
+            return f"{variant}: {e.get('status', 'not run')}"
+        return f"{variant}: heat in / max wall work = {fmt(b['ratio'], 3)} ({'ok' if b['satisfied'] else 'violated'})"
+    rows.append(("energy balance of the paper's fitted (p, tau)", "not discussed",
+                 "; ".join(f"{RUN_SHORT[k]}: " + balance(k, "paper") for k in ("rot", "fric")),
+                 "model heat needed through the walls vs |tau| U/2 (docs/steady.md)"))
+    rows.append(("energy balance of our fitted and measured (p, tau)", "",
+                 "; ".join(f"{RUN_SHORT[k]}: " + balance(k, "fit") + ", " + balance(k, "measured") for k in RUNS), ""))
+
+    def jj(key):
+        e = steady_entry(key, "jj")
+        if e.get("status") != "ok":
+            return f"{RUN_SHORT[key]}: {e.get('status', 'not run')}"
+        return (f"{RUN_SHORT[key]}: p = {fmt(e['p'])}, tau = {fmt(e['tau'])}, shape {e['shape']}, "
+                f"nu(0) = {fmt(e['nu_center'])}")
+    rows.append(("steady theory closed by Johnson-Jackson (phi = 0.20, Phi = 0.24)", "p, tau fitted instead",
+                 "; ".join(jj(k) for k in RUNS), "p and tau follow from the wall conditions"))
+
+    def resc(model):
+        h = A["hydro"].get("hydro_" + model) or {}
+        r = h.get("rescaling")
+        if not r:
+            return f"{model}: {h.get('status', 'not run')}"
+        edge = " (at the edge of the searched range)" if r["at_grid_edge"] else ""
+        return (f"{model}: s = {r['s']:.3g}{edge}, rms nu misfit {fmt(r['rms_best'], 3)} "
+                f"(s = 1: {fmt(r['rms_at_s1'], 3)}); {h.get('integrator')}")
+    rows.append(("hydro time-rescaling factor s (t_h - 20 = s (t_DEM - 20))", "'once we rescale the time' (no value)",
+                 "; ".join(resc(m) for m in ("full", "simplified")),
+                 "fitted on nu over the DEM profiles after t = 20"))
+
+    def hyd380(model):
+        h = A["hydro"].get("hydro_" + model) or {}
+        c3 = h.get("cluster_t380") or {}
+        return f"{model}: nu(0) = {fmt(c3.get('nu_centre'))}, max {fmt(c3.get('nu_max'))} at y = {fmt(c3.get('y_of_max'))}"
+    dem380 = (runs.get("rot") or {}).get("cluster_at_380") or {}
+    rows.append(("nu at t = 380, hydro vs DEM (with tangential)", "'well agree'",
+                 "; ".join(hyd380(m) for m in ("full", "simplified")) +
+                 f"; DEM: nu(0) = {fmt(dem380.get('nu_centre'))}, max {fmt(dem380.get('nu_max'))}", ""))
+    return rows
+
+
+def versions(root):
+    v = {"python": platform.python_version(), "numpy": np.__version__, "matplotlib": matplotlib.__version__}
+    src = Path(__file__).resolve().parent.parent
+    try:
+        v["git_commit"] = subprocess.run(["git", "-C", str(src), "rev-parse", "--short", "HEAD"], capture_output=True,
+                                         text=True, timeout=10).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(src), "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, timeout=10).stdout.strip()
+        v["git_dirty"] = bool(dirty)
+    except (OSError, subprocess.SubprocessError):
+        pass
+    return v
+
+
+def parameters_text(S):
+    s = S.summary("dem_rot") or {}
+    d = S.manifest.get("settings", {}).get("dem", {})
+    return [
+        f"N = {s.get('n_particles', 5000)}, Delta = {s.get('box_ly', 180):g} sigma, L_x = {fmt(s.get('box_lx'), 5)}, "
+        "nu_bar = 0.121; k_n = 1.2e4, k_t = 3e3, eta_t = 3, mu = 0.2 (simulation units sigma = m = 1, time 2 sigma/U, "
+        f"U = 2); eta_n = 6 (paper) or 8.0035 (e_bar = 0.85); dt = {s.get('dt', 4e-4):g}; walls: rows of disks at "
+        "spacing 1.0017 moving at +-U/2.",
+        f"DEM: one thread per run, t_end = {fmt(d.get('t_end'))}, profiles at t = {label_times(d.get('profile_times', []))}, "
+        f"snapshots at t = {label_times(d.get('snapshot_times', []))}, steady window t = "
+        f"{label_times(d.get('steady_window', []))}.",
+        "Steady theory: Section V with the paper's F, G (docs/steady.md); hydro: Section IV, phi = 0.20, Phi = 0.24, "
+        "h = 1, RK4 dt = 0.01 (CVODE if RK4 turns unstable), Johnson-Jackson walls with the pi/4 of eq. (8.4).",
+    ]
+
+
+def render(A, S, figures, root, failures):
+    quick = A["mode"] == "quick"
+    man = S.manifest
+    rows = table_rows(A)
+    V = versions(root)
+    md = []
+    h = []
+    title = "granshear reproduce: Saitoh & Hayakawa, Rheology of a granular gas under a plane shear"
+    md.append(f"# {title}\n")
+    h.append(f"<h1>{html.escape(title)}</h1>")
+    intro = [
+        f"Mode: **{A['mode']}**" + (" (smoke test: DEM only to t = 30 with profiles at t = 20 and 30; the paper's "
+                                     "t = 60 and 380 do not exist in this run and the figures use t = 30 instead; "
+                                     "steady window t = 15-30; the numbers below are NOT the paper's comparison)"
+                                     if quick else ""),
+        f"Started {man.get('started', '?')}, finished {man.get('finished', '?')}; stages {fmt(man.get('stages_wall_seconds'))} s "
+        f"wall time with --jobs {man.get('jobs')} on {man.get('hardware_threads')} hardware threads.",
+        f"granshear {man.get('granshear_version')} (git {V.get('git_commit', '?')}{' + local changes' if V.get('git_dirty') else ''}), "
+        f"python {V['python']}, numpy {V['numpy']}, matplotlib {V['matplotlib']}.",
+    ]
+    for p in intro:
+        md.append(p + "\n")
+        h.append("<p>" + html.escape(p).replace("**", "") + "</p>")
+    md.append("## Parameters\n")
+    h.append("<h2>Parameters</h2>")
+    for p in parameters_text(S):
+        md.append("- " + p)
+        h.append("<p>" + html.escape(p) + "</p>")
+    md.append("")
+
+    md.append("## The paper's numbers beside ours\n")
+    h.append("<h2>The paper's numbers beside ours</h2>")
+    md.append("| quantity | paper | granshear | note |")
+    md.append("|---|---|---|---|")
+    h.append("<table><tr><th>quantity</th><th>paper</th><th>granshear</th><th>note</th></tr>")
+    for r in rows:
+        md.append("| " + " | ".join(x.replace("|", "/") for x in r) + " |")
+        h.append("<tr>" + "".join(f"<td>{html.escape(x)}</td>" for x in r) + "</tr>")
+    h.append("</table>")
+    md.append("")
+
+    md.append("## Figures\n")
+    h.append("<h2>Figures</h2>")
+    for fname, caption in figures:
+        md.append(f"![{fname}](figures/{fname})\n")
+        md.append(f"*{caption}*\n")
+        data = base64.b64encode((root / "figures" / fname).read_bytes()).decode()
+        h.append(f'<figure><img src="data:image/png;base64,{data}" alt="{fname}">'
+                 f"<figcaption>{html.escape(caption)}</figcaption></figure>")
+    for fname, err in failures:
+        md.append(f"**Figure {fname} could not be drawn:** {err}\n")
+        h.append(f"<p class='fail'>Figure {html.escape(fname)} could not be drawn: {html.escape(err)}</p>")
+
+    md.append("## Stages\n")
+    h.append("<h2>Stages</h2><table><tr><th>stage</th><th>status</th><th>wall s</th><th>command</th></tr>")
+    md.append("| stage | status | wall s | command |")
+    md.append("|---|---|---|---|")
+    for name, st in man.get("stages", {}).items():
+        status = st.get("status", "?") + (" (reused)" if st.get("cached") else "")
+        if st.get("status") != "ok" and st.get("message"):
+            status += ": " + st["message"]
+        wall = st.get("wall_seconds") if not st.get("cached") else (st.get("original") or {}).get("wall_seconds")
+        cmd = st.get("command_line", "")
+        md.append(f"| {name} | {status} | {fmt(wall)} | `{cmd}` |")
+        h.append(f"<tr><td>{html.escape(name)}</td><td>{html.escape(status)}</td><td>{fmt(wall)}</td>"
+                 f"<td><code>{html.escape(cmd)}</code></td></tr>")
+    h.append("</table>")
+    md.append("")
+    note = ("Stage outputs are in stages/<stage>/, logs in logs/<stage>.log, hashes of the inputs in manifest.json; "
+            "summary.json has every number of the table. Methods: docs/reproduce.md.")
+    md.append(note + "\n")
+    h.append("<p>" + html.escape(note) + "</p>")
+    style = ("body{font-family:sans-serif;max-width:1200px;margin:auto;padding:1em}table{border-collapse:collapse}"
+             "td,th{border:1px solid #aaa;padding:3px 6px;font-size:13px;vertical-align:top}"
+             "img{max-width:100%}figure{margin:1.5em 0}figcaption{font-size:13px;color:#333}.fail{color:#b00}"
+             "code{font-size:11px}")
+    page = ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>granshear reproduce</title>"
+            f"<style>{style}</style></head><body>" + "\n".join(h) + "</body></html>")
+    return "\n".join(md), page, rows
+
+
+def jsonable(x):
+    if isinstance(x, dict):
+        return {str(k): jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [jsonable(v) for v in x]
+    if isinstance(x, (np.floating,)):
+        x = float(x)
+    if isinstance(x, (np.integer,)):
+        return int(x)
+    if isinstance(x, (np.bool_,)):
+        return bool(x)
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x
+
+
+def main(root):
+    root = Path(root)
+    S = Stages(root)
+    if not S.manifest:
+        print(f"reproduce_report: {root}/manifest.json missing", file=sys.stderr)
+        return 2
+    quick = S.manifest.get("mode") == "quick"
+    A = analyse(S)
+    (root / "figures").mkdir(exist_ok=True)
+    plan = [
+        ("fig02_configurations.png", lambda o: fig_configurations(S, o, quick)),
+        ("fig02b_configurations_runs.png", lambda o: fig_configurations_late(S, o, quick)),
+        ("fig03_energy.png", lambda o: fig_energy(S, o, quick, A)),
+        ("fig04_uy.png", lambda o: fig_uy(S, o, quick)),
+        ("fig05_initial_fit.png", lambda o: fig_init(S, o, quick)),
+        ("fig06_nu_dem_hydro.png", lambda o: fig_nu_hydro(S, o, quick, A)),
+        ("fig07_theta_ux_uy.png", lambda o: fig_hydro_fields(S, o, quick, A)),
+        ("fig08_simplified.png", lambda o: fig_simplified(S, o, quick)),
+        ("fig09_steady_frictionless.png", lambda o: fig_steady(S, o, quick, A, "fric")),
+        ("fig10_steady_tangential.png", lambda o: fig_steady(S, o, quick, A, "rot")),
+        ("fig10b_steady_ebar085.png", lambda o: fig_steady(S, o, quick, A, "ebar085")),
+        ("fig11_beta.png", lambda o: fig_beta(S, o, quick)),
+    ]
+    figures, failures = [], []
+    for fname, fn in plan:
+        path = root / "figures" / fname
+        try:
+            caption = fn(path)
+            figures.append((fname, caption))
+        except Exception as exc:  # a missing stage output: recorded in the report
+            plt.close("all")
+            if path.exists():
+                path.unlink()
+            failures.append((fname, f"{type(exc).__name__}: {exc}"))
+            traceback.print_exc(file=sys.stderr)
+    md, page, rows = render(A, S, figures, root, failures)
+    (root / "report.md").write_text(md)
+    (root / "report.html").write_text(page)
+    summary = {"mode": A["mode"], "paper": PAPER, "table": [dict(zip(("quantity", "paper", "granshear", "note"), r))
+                                                             for r in rows],
+               "analysis": A, "figures": [f for f, _ in figures], "figure_failures": failures,
+               "stages": {n: {"status": s.get("status"), "cached": s.get("cached"), "exit_code": s.get("exit_code")}
+                          for n, s in S.manifest.get("stages", {}).items()},
+               "versions": versions(root)}
+    (root / "summary.json").write_text(json.dumps(jsonable(summary), indent=1))
+    print(f"reproduce_report: {len(figures)} figures, {len(failures)} failed; {root / 'report.html'}")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1]))
