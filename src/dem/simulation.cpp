@@ -403,8 +403,8 @@ void Simulation::pair_forces() {
     const double* __restrict om = s_.omega.data();
     const std::int32_t* __restrict start = nl_.start.data();
     const std::int32_t* __restrict nj = nl_.j.data();
-    const double* __restrict sx = nl_.shift_x.data();
-    const double* __restrict sy = nl_.shift_y.data();
+    const double lx = box_.lx, ly = box_.ly, half_lx = 0.5 * lx, half_ly = 0.5 * ly;
+    const bool periodic_y = box_.periodic_y;
     std::uint8_t* __restrict touching = nl_.touching.data();
     double* __restrict stretch = nl_.stretch.data();
     double* __restrict ctp = nl_.ct_prev.data();
@@ -425,8 +425,16 @@ void Simulation::pair_forces() {
             const double xi = x[i], yi = y[i];
             for (std::int32_t q = start[i]; q < start[i + 1]; ++q) {
                 const std::int32_t k = nj[q];
-                const double dx = xi - x[k] + sx[q];
-                const double dy = yi - y[k] + sy[q];
+                // Minimum image by branch (the same value as adding the stored image shift,
+                // without reading it: the distance loop is memory-bound).
+                double dx = xi - x[k];
+                if (dx > half_lx) dx += -lx;
+                else if (dx < -half_lx) dx += lx;
+                double dy = yi - y[k];
+                if (periodic_y) {
+                    if (dy > half_ly) dy += -ly;
+                    else if (dy < -half_ly) dy += ly;
+                }
                 const double r2 = dx * dx + dy * dy;
                 if (r2 >= d2) {
                     if (touching[q]) {
