@@ -101,6 +101,7 @@ TEST_F(BadInput, EveryCaseNamesTheProblemAndExitsWith2) {
         {"dem " + kPaper + " --set system.channel_width=1" + out, "system.channel_width"},
         {"dem " + kPaper + " --set particle.inertia=0" + out, "particle.inertia"},
         {"dem " + kPaper + " --set wall.mass=0" + out, "wall.mass"},
+        {"dem " + kPaper + " --set wall.disk_spacing=2.0" + out, "wall.disk_spacing"},
         {"dem " + kPaper + " --set init.theta=-1" + out, "init.theta"},
         {"dem " + kPaper + " --set neighbor.skin=0" + out, "neighbor.skin"},
         {"dem " + kPaper + " --set output.energy_interval=0" + out, "output.energy_interval"},
