@@ -196,7 +196,9 @@ def analyse(S):
                                                           "rms_nu", "rms_theta", "rms_u_x", "start_p", "start_tau")}
             else:
                 log = S.root / "logs" / f"{name}.log"
-                entry["log_tail"] = log.read_text()[-600:] if log.exists() else ""
+                lines = [x for x in (log.read_text().splitlines() if log.exists() else []) if x.strip()
+                         and not x.startswith("$ ")]
+                entry["error"] = lines[-1] if lines else S.info[name].get("message", "")
             A["steady"][name] = entry
 
     # hydro
@@ -408,25 +410,39 @@ def fig_nu_hydro(S, out, quick, A):
     dem = S.profiles("dem_rot")
     hyd = S.profiles("hydro_full")
     times = paper_times(dem, quick)
-    fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(13, 4.4), gridspec_kw={"width_ratios": [1.6, 1]})
     for i, t in enumerate(times):
         col = f"C{i}"
-        ax.plot(dem[t]["y"], dem[t]["nu"], "o", mfc="none", ms=3, color=col, label=f"DEM t = {t:g}")
+        ax.plot(dem[t]["y"], dem[t]["nu"], "o", mfc="none", ms=3, color=col, label=f"{2 * i + 1}: DEM t = {t:g}")
         if t in hyd:
-            ax.plot(hyd[t]["y"], hyd[t]["nu"], "-", color=col, label=f"hydro t = {t:g}")
+            ax.plot(hyd[t]["y"], hyd[t]["nu"], "-", color=col, label=f"{2 * i + 1}: hydro t = {t:g}")
         s, th = rescaled_time(A, "full", t)
         if th is not None and t > 20:
             k, h = nearest(hyd, th)
-            ax.plot(h["y"], h["nu"], "--", color=col, lw=1, label=f"hydro t = {k:g} (rescaled, s = {s:.3g})")
+            ax.plot(h["y"], h["nu"], "--", color=col, lw=1, label=f"hydro t = {k:g} (rescaled)")
     ax.set_xlabel("y  [σ]")
     ax.set_ylabel("ν")
-    ax.legend(fontsize=7)
+    ax.set_title("(a) area fraction", fontsize=9)
+    ax.legend(fontsize=7, ncol=2)
+    for model, ls in (("full", "-"), ("simplified", "--")):
+        r = (A["hydro"].get("hydro_" + model) or {}).get("rescaling")
+        if not r:
+            continue
+        g = np.array(r["grid"])
+        m = np.array([np.nan if v is None else math.sqrt(v) for v in r["misfit"]])
+        ax2.semilogx(g, m, ls, marker=".", label=f"{model}: s = {r['s']:.3g}")
+        ax2.axvline(r["s"], ls=ls, color="gray", lw=0.7)
+    ax2.set_xlabel("time-rescaling factor s")
+    ax2.set_ylabel("rms of ν_hydro − ν_DEM")
+    ax2.set_title(f"(b) misfit over the DEM profiles at t = {label_times(S.manifest.get('settings', {}).get('hydro', {}).get('rescale_targets', []))}", fontsize=9)
+    ax2.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(out, dpi=DPI)
     plt.close(fig)
-    return (f"Fig. 6: area fraction nu(y) of the DEM with tangential forces (open circles) at t = {label_times(times)} "
+    return (f"Fig. 6: (a) area fraction nu(y) of the DEM with tangential forces (open circles) at t = {label_times(times)} "
             "(the paper's labels 1, 3, 5) and of the full hydrodynamic equations started from the fit at t = 20 "
-            "(solid: same time; dashed: at the rescaled time 20 + s (t - 20) with the fitted factor s).")
+            "(solid: same time; dashed: at the rescaled time 20 + s (t - 20) with the fitted factor s); "
+            "(b) our addition: the rms misfit of nu against s, full and simplified model.")
 
 
 def fig_hydro_fields(S, out, quick, A):
@@ -486,7 +502,7 @@ def fig_steady(S, out, quick, A, key):
     sp = S.csv("dem_" + key, "steady_profile.csv")
     if sp is None:
         raise RuntimeError(f"no steady profile of dem_{key}")
-    fig, axes = plt.subplots(1, 3, figsize=(15, 3.9))
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
     for ax, q, lab in zip(axes, ("nu", "theta", "u_x"), ("ν", "θ", "$u_x$")):
         err = sp[q + "_err"] if q + "_err" in sp.dtype.names else None
         ax.errorbar(sp["y"], sp[q], yerr=err, fmt="o", mfc="none", ms=3, color="k", elinewidth=0.5,
@@ -505,8 +521,9 @@ def fig_steady(S, out, quick, A, key):
             ax.set_yscale("log")
         if q == "nu":
             ax.set_ylim(0, 0.85)
-    axes[0].legend(fontsize=6, loc="upper right")
-    fig.tight_layout()
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, fontsize=7, loc="lower center", ncol=3, frameon=False)
+    fig.tight_layout(rect=(0, 0.13, 1, 1))
     fig.savefig(out, dpi=DPI)
     plt.close(fig)
     win = (A["runs"].get(key) or {}).get("steady_window")
@@ -589,7 +606,7 @@ def table_rows(A):
 
     def centre(r):
         sc = r.get("steady_profile_cluster") or {}
-        return f"nu(|y|<2) = {fmt(sc.get('nu_centre'))}, max {fmt(sc.get('nu_max'))} at y = {fmt(sc.get('y_of_max'))}"
+        return f"nu(abs(y) < 2) = {fmt(sc.get('nu_centre'))}, max {fmt(sc.get('nu_max'))} at y = {fmt(sc.get('y_of_max'))}"
     rows.append(("nu at the cluster centre (DEM steady profile)", "near close packing (theory ~0.80)", per_run(centre),
                  "slab profile averaged over x and the steady window"))
 
@@ -600,7 +617,7 @@ def table_rows(A):
         if c380:
             s += f" (at t = 380 densest slab nu = {fmt(c380.get('nu_max'))} at y = {fmt(c380.get('y_of_max'))})"
         return s
-    rows.append(("compact central cluster (nu > 0.6 over >= 5 sigma, |centre| <= 30)", "yes, by t = 380 (Fig. 2)",
+    rows.append(("compact central cluster (nu > 0.6 over >= 5 sigma, centre within 30 of y = 0)", "yes, by t = 380 (Fig. 2)",
                  per_run(cluster), "from the 1-sigma slab profiles every 100 time units"))
 
     def steady(r):
@@ -634,15 +651,27 @@ def table_rows(A):
     rows.append(("measured p, tau (DEM walls)", "'p measured is smaller than the fit' (no value)", per_run(measured),
                  "wall force per length in P*, steady window"))
 
+    def measured_theory(key):
+        e = steady_entry(key, "measured")
+        r = runs.get(key) or {}
+        eps = (r["tau_wall"] / r["p_wall"]) ** 2 if r.get("p_wall") else None
+        if e.get("status") == "ok":
+            return (f"{RUN_SHORT[key]}: epsilon = {fmt(eps)}, shape {e['shape']}, nu(0) = {fmt(e['nu_center'])}")
+        return f"{RUN_SHORT[key]}: epsilon = (tau/p)^2 = {fmt(eps)}: no steady solution ({e.get('error', e.get('status'))})"
+    rows.append(("steady theory with the measured p, tau", "not done (p, tau fitted)",
+                 "; ".join(measured_theory(k) for k in RUNS),
+                 "a dense-centre solution needs epsilon below about 0.06-0.08 (docs/steady.md)"))
+
     def balance(key, variant):
         e = steady_entry(key, variant)
         b = e.get("energy_balance")
         if not b:
-            return f"{variant}: {e.get('status', 'not run')}"
+            why = " (no steady solution)" if e.get("exit_code") == 1 else ""
+            return f"{variant}: {e.get('status', 'not run')}{why}"
         return f"{variant}: heat in / max wall work = {fmt(b['ratio'], 3)} ({'ok' if b['satisfied'] else 'violated'})"
     rows.append(("energy balance of the paper's fitted (p, tau)", "not discussed",
                  "; ".join(f"{RUN_SHORT[k]}: " + balance(k, "paper") for k in ("rot", "fric")),
-                 "model heat needed through the walls vs |tau| U/2 (docs/steady.md)"))
+                 "model heat needed through the walls vs abs(tau) U/2 (docs/steady.md)"))
     rows.append(("energy balance of our fitted and measured (p, tau)", "",
                  "; ".join(f"{RUN_SHORT[k]}: " + balance(k, "fit") + ", " + balance(k, "measured") for k in RUNS), ""))
 

@@ -28,6 +28,7 @@
 #include <thread>
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -89,6 +90,12 @@ struct Stage {
     std::string message;
     json attempts = json::array();
 };
+
+// Set by SIGINT/SIGTERM: the scheduler stops its children and records them as interrupted.
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void reproduce_on_signal(int) {
+    g_stop = 1;
+}
 
 std::string now_iso() {
     std::time_t t = std::time(nullptr);
@@ -319,7 +326,13 @@ class Scheduler {
         const auto t0 = Clock::now();
         started_iso_ = now_iso();
         auto last_status = Clock::now();
+        std::signal(SIGINT, reproduce_on_signal);
+        std::signal(SIGTERM, reproduce_on_signal);
         while (true) {
+            if (g_stop) {
+                interrupt();
+                break;
+            }
             bool progress = false;
             for (auto& s : P_.stages) {
                 if (s.status != "pending") continue;
@@ -423,7 +436,25 @@ class Scheduler {
         core::write_json_atomic(out_ / "manifest.json", m);
     }
 
+    bool interrupted() const { return g_stop != 0; }
+
   private:
+    void interrupt() {
+        for (auto& s : P_.stages) {
+            if (s.status == "running" && s.pid > 0) {
+                ::kill(s.pid, SIGTERM);
+                int ws = 0;
+                ::waitpid(s.pid, &ws, 0);
+                s.wall_seconds += seconds_since(s.started);
+                s.exit_code = 130;
+                s.status = "failed";
+                s.message = "interrupted";
+                finished_[s.name] = now_iso();
+                --running_;
+            }
+        }
+        log_line("interrupted: running stages stopped, manifest written");
+    }
     static double seconds_since(Clock::time_point t) {
         return std::chrono::duration<double>(Clock::now() - t).count();
     }
@@ -594,6 +625,7 @@ int run_reproduce(const ReproduceOptions& o) {
     if (!o.quiet)
         std::fprintf(stderr, "reproduce: stages finished in %.1f s (%d not successful)\n",
                      sched.wall_seconds(), failed);
+    if (sched.interrupted()) return 130;
     if (o.no_report) return failed ? 1 : 0;
 
     const auto t0 = Clock::now();
