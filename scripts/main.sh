@@ -3,4 +3,4 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh release
-./build/release/src/granshear dem configs/paper.toml --out out/paper-dem "$@"
+./build/release/src/granshear reproduce --out out/paper "$@"
