@@ -227,6 +227,11 @@ def analyse(S):
 
 
 # ----------------------------------------------------------------------------- figures
+def panel_labels(axes):
+    for ax, lab in zip(axes, "abcdefgh"):
+        ax.text(0.02, 0.97, f"({lab})", transform=ax.transAxes, va="top", fontsize=9, fontweight="bold")
+
+
 def label_times(times):
     return ", ".join(f"{t:g}" for t in times)
 
@@ -384,6 +389,7 @@ def fig_init(S, out, quick):
         ax.set_xlabel("y  [σ]")
         ax.set_ylabel(lab)
         ax.legend(fontsize=7)
+    panel_labels(axes)
     fig.tight_layout()
     fig.savefig(out, dpi=DPI)
     plt.close(fig)
@@ -463,6 +469,7 @@ def fig_hydro_fields(S, out, quick, A):
         if q == "theta":
             ax.set_yscale("log")
         ax.legend(fontsize=7)
+    panel_labels(axes)
     fig.tight_layout()
     fig.savefig(out, dpi=DPI)
     plt.close(fig)
@@ -487,6 +494,7 @@ def fig_simplified(S, out, quick):
         if q == "theta":
             ax.set_yscale("log")
         ax.legend(fontsize=6)
+    panel_labels(axes)
     fig.tight_layout()
     fig.savefig(out, dpi=DPI)
     plt.close(fig)
@@ -521,6 +529,7 @@ def fig_steady(S, out, quick, A, key):
             ax.set_yscale("log")
         if q == "nu":
             ax.set_ylim(0, 0.85)
+    panel_labels(axes)
     handles, labels = axes[0].get_legend_handles_labels()
     fig.legend(handles, labels, fontsize=7, loc="lower center", ncol=3, frameon=False)
     fig.tight_layout(rect=(0, 0.13, 1, 1))
@@ -614,6 +623,10 @@ def table_rows(A):
         f = r.get("first_compact_central_cluster")
         c380 = r.get("cluster_at_380") or {}
         s = f"first at t = {f:g}" if f is not None else "none by the end of the run"
+        last = r.get("cluster_by_time", {})
+        if last and f is not None:
+            t_last = max(last, key=float)
+            s += f", {'present' if last[t_last]['compact_central_cluster'] else 'absent'} at t = {t_last}"
         if c380:
             s += f" (at t = 380 densest slab nu = {fmt(c380.get('nu_max'))} at y = {fmt(c380.get('y_of_max'))})"
         return s
@@ -707,6 +720,50 @@ def table_rows(A):
     return rows
 
 
+def findings(A):
+    """Plain statements generated from the numbers (no tuning: each says what was measured)."""
+    out = []
+    runs = A["runs"]
+    for k in RUNS:
+        r = runs.get(k) or {}
+        if r.get("status") != "ok":
+            out.append(f"DEM {RUNS[k]}: {r.get('status', 'not run')}.")
+            continue
+        c380 = r.get("cluster_at_380")
+        f = r.get("first_compact_central_cluster")
+        st = r.get("steady_state") or {}
+        s = f"DEM {RUNS[k]} (to t = {r['sim_time']:g}, {fmt(r['wall_seconds'])} s): "
+        if c380:
+            s += (f"at t = 380 the densest 1-sigma slab has nu = {fmt(c380['nu_max'])} at y = {fmt(c380['y_of_max'])}"
+                  f" ({'a' if c380['compact_central_cluster'] else 'no'} compact central cluster); ")
+        s += (f"a compact central cluster first appears at t = {f:g}; " if f is not None
+              else "no compact central cluster by the end of the run; ")
+        if st.get("reached"):
+            s += f"steady from t = {st['t_steady']:g} (energy from t = {st['t_energy_steady']:g})."
+        else:
+            s += f"steady state not established ({st.get('reason', 'n/a')})."
+        out.append(s)
+    rot_fit = A["steady"].get("steady_rot_fit") or {}
+    if rot_fit.get("fit"):
+        out.append(f"The steady theory fitted to our steady profile (with tangential forces) needs p = "
+                   f"{fmt(rot_fit['fit']['p'])}, tau = {fmt(rot_fit['fit']['tau'])}, against the paper's 0.06 and -0.0017: "
+                   "our sheared gas is far colder than the state the paper's fit describes.")
+    bal = [(k, (A["steady"].get(f"steady_{k}_paper") or {}).get("energy_balance")) for k in ("rot", "fric")]
+    bal = [(k, b) for k, b in bal if b]
+    if bal:
+        out.append("With the paper's fitted (p, tau) the model's gas needs " +
+                   " and ".join(f"{fmt(b['ratio'], 3)} times ({RUN_SHORT[k]})" for k, b in bal) +
+                   " more heat through each wall than the wall can deliver (abs(tau) U/2): those pairs violate the "
+                   "model's energy balance.")
+    h = (A["hydro"].get("hydro_full") or {}).get("rescaling")
+    if h:
+        out.append(f"Hydro (full) against DEM: best time-rescaling factor s = {h['s']:.3g} (rms nu misfit "
+                   f"{fmt(h['rms_best'], 3)}; at s = 1: {fmt(h['rms_at_s1'], 3)}).")
+    if A["mode"] == "quick":
+        out.append("Quick mode: the DEM ran only to t = 30; none of these statements is about the paper's times.")
+    return out
+
+
 def versions(root):
     v = {"python": platform.python_version(), "numpy": np.__version__, "matplotlib": matplotlib.__version__}
     src = Path(__file__).resolve().parent.parent
@@ -776,6 +833,14 @@ def render(A, S, figures, root, failures):
         md.append("| " + " | ".join(x.replace("|", "/") for x in r) + " |")
         h.append("<tr>" + "".join(f"<td>{html.escape(x)}</td>" for x in r) + "</tr>")
     h.append("</table>")
+    md.append("")
+
+    md.append("## Reading the results\n")
+    h.append("<h2>Reading the results</h2><ul>")
+    for f in findings(A):
+        md.append("- " + f)
+        h.append("<li>" + html.escape(f) + "</li>")
+    h.append("</ul>")
     md.append("")
 
     md.append("## Figures\n")
