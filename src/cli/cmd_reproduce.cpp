@@ -155,11 +155,14 @@ Pipeline build_pipeline(const ReproduceOptions& o, const fs::path& stage_root) {
     // The steady window of the DEM's steady_profile.csv and wall stresses: the last third of
     // the run (the cluster still grows at t_end/2 in our runs; docs/reproduce.md).
     const double steady_start = o.quick ? 0.5 * t_end : t_end - 1000.0;
+    // No checkpoints: the pipeline never resumes a DEM stage, and each checkpoint of the
+    // paper's system is ~125 MB.
     const Args dem_sets = {"--set", "run.threads=1",
                            "--set", fmt::format("run.t_end={:g}", t_end),
                            "--set", "fields.times=" + list_text(profile_times),
                            "--set", "output.snapshot_times=" + list_text(snapshot_times),
-                           "--set", fmt::format("fields.steady_start={:g}", steady_start)};
+                           "--set", fmt::format("fields.steady_start={:g}", steady_start),
+                           "--set", "run.checkpoint_interval=0"};
     P.settings["dem"] = {{"t_end", t_end},
                          {"profile_times", profile_times},
                          {"snapshot_times", snapshot_times},
