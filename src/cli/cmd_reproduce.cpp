@@ -537,6 +537,10 @@ class Scheduler {
             return;
         }
         s.argv_used = argv;
+        // A stage starts from an empty directory: no file of an earlier run with other
+        // settings (say a full run's later profiles under a --quick run) can survive.
+        std::error_code ec;
+        fs::remove_all(stage_root_ / s.name, ec);
         const fs::path log = out_ / "logs" / (s.name + ".log");
         {
             std::ofstream lf(log, s.attempt == 0 ? std::ios::trunc : std::ios::app);
