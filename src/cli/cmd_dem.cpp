@@ -52,7 +52,7 @@ extern "C" void on_stop_signal(int sig) {
 }
 
 constexpr char kRunMagic[8] = {'G', 'S', 'H', 'R', 'U', 'N', '0', '\0'};
-constexpr std::uint32_t kRunCheckpointVersion = 1;
+constexpr std::uint32_t kRunCheckpointVersion = 2;
 
 std::vector<std::uint8_t> read_binary(const fs::path& path) {
     std::ifstream in(path, std::ios::binary);
@@ -429,10 +429,15 @@ int run_dem(const DemOptions& o) {
         w.pod(static_cast<std::uint64_t>(next_snap));
         w.pod(e0);
         w.pod(advance_seconds);
+        // Only windows holding samples carry their accumulators (a 2D cell map is MBs).
         for (auto& win : windows) {
             w.pod(static_cast<std::uint8_t>(win.written));
-            win.slabs.save(w);
-            win.cells.save(w);
+            const std::uint8_t active = win.slabs.samples() > 0 || win.cells.samples() > 0;
+            w.pod(active);
+            if (active) {
+                win.slabs.save(w);
+                win.cells.save(w);
+            }
         }
         for (auto& b : steady_blocks)
             b.save(w);
@@ -467,8 +472,12 @@ int run_dem(const DemOptions& o) {
                 std::uint8_t written;
                 r.pod(written);
                 win.written = written != 0;
-                win.slabs.load(r);
-                win.cells.load(r);
+                std::uint8_t active;
+                r.pod(active);
+                if (active) {
+                    win.slabs.load(r);
+                    win.cells.load(r);
+                }
             }
             for (auto& b : steady_blocks)
                 b.load(r);
