@@ -103,7 +103,9 @@ TEST(InitialProfile, DemFitEvaluatesOnTheGridAndInterpolationIsLinear) {
         EXPECT_NEAR(p.nu[j], 0.1 + 2e-5 * v * v, 1e-12);
         EXPECT_NEAR(p.theta[j], 1.0 - 5e-5 * v * v, 1e-12);
         EXPECT_NEAR(p.u_x[j], v / 100.0, 1e-12);
-        if (j > 0 && j < g.intervals) EXPECT_NEAR(p.u_y[j], 1e-7 * v * v * v, 1e-12);
+        if (j > 0 && j < g.intervals) {
+            EXPECT_NEAR(p.u_y[j], 1e-7 * v * v * v, 1e-12);
+        }
     }
     EXPECT_EQ(p.u_y.front(), 0.0); // no flow through the walls
     // Interpolating a linear function is exact inside the table; ends are held constant.
