@@ -20,6 +20,7 @@ namespace {
 dem::DemParams paper(int threads) {
     dem::DemParams p; // defaults are the paper's parameters
     p.threads = threads;
+    p.parallel_min_particles = 0; // measure the threads even where they do not pay off
     return p;
 }
 

@@ -611,6 +611,7 @@ int run_dem(const DemOptions& o) {
         static_cast<double>(sim.step_count()) * static_cast<double>(params.system.n_particles);
     j["ns_per_particle_step"] = ps > 0 ? 1e9 * advance_seconds / ps : 0.0;
     j["threads"] = params.threads;
+    j["threads_used"] = sim.threads_used(); // 1 below run.parallel_min_particles
     j["seed"] = params.seed;
     j["rebuilds"] = sim.rebuilds();
     j["final_energy"] = ke.total();

@@ -58,6 +58,9 @@ dem::DemParams dem_params_from_config(core::Config& cfg) {
     if (threads < 0 || threads > 1024)
         cfg.fail("run.threads", fmt::format("must lie in [0, 1024] (got {})", threads));
     p.threads = threads == 0 ? omp_get_num_procs() : static_cast<int>(threads);
+    p.parallel_min_particles = cfg.get_int("run.parallel_min_particles", p.parallel_min_particles);
+    if (p.parallel_min_particles < 0)
+        cfg.fail("run.parallel_min_particles", "must not be negative");
 
     auto errors = dem::validate_and_derive(p);
     if (!errors.empty()) {

@@ -49,7 +49,8 @@ std::vector<std::string> validate_and_derive(DemParams& p) {
             err.push_back(fmt::format("system.channel_width: must exceed 2 diameters (got {})",
                                       s.channel_width));
         if (!(p.wall.disk_diameter > 0)) err.push_back("wall.disk_diameter: must be positive");
-        if (!(p.wall.disk_spacing > 0)) err.push_back("wall.disk_spacing: must be positive");
+        if (!(p.wall.disk_spacing > 0))
+            err.push_back("wall.disk_spacing: must be positive");
         else if (p.wall.disk_spacing >= p.wall.disk_diameter + s.diameter)
             err.push_back(fmt::format("wall.disk_spacing: {} leaves gaps a particle passes through "
                                       "(must be below disk_diameter + particle diameter = {})",

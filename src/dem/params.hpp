@@ -52,6 +52,9 @@ struct DemParams {
     double dt = 4.0e-4;
     std::uint64_t seed = 1;
     int threads = 1;
+    // Smaller systems run on one thread whatever `threads` says (docs/dem.md: the parallel
+    // step only pays off from a few 1e4 particles on this kind of machine).
+    std::int64_t parallel_min_particles = 20000;
 };
 
 // Fills the derived quantities (box size) and returns human-readable problems, each

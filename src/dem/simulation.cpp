@@ -44,6 +44,11 @@ void Simulation::setup() {
     box_.ly = p_.system.box_ly;
     box_.periodic_y = !p_.wall.enabled;
     cutoff_ = p_.system.diameter + p_.neighbor.skin;
+    // Below parallel_min_particles the threads would spend each step moving the particle
+    // arrays between the cores' caches (measured: 2 threads 2.7x slower than 1 at N = 5000,
+    // 1.9x faster at N = 50000), so small systems run on one thread.
+    threads_used_ =
+        p_.system.n_particles >= p_.parallel_min_particles ? std::max(1, p_.threads) : 1;
     half_skin2_ = 0.25 * p_.neighbor.skin * p_.neighbor.skin;
     if (p_.wall.enabled) {
         n_wall_disks_ = std::max(1, static_cast<int>(std::lround(box_.lx / p_.wall.disk_spacing)));
@@ -319,9 +324,7 @@ void Simulation::integrate() {
     const std::int64_t quiet_before = step_ - 2;
     const double half_skin2 = half_skin2_;
     bool exceeded = false;
-#pragma omp parallel for schedule(static) reduction(||                                             \
-                                                    : exceeded)                                    \
-    num_threads(std::max(1, p_.threads))
+#pragma omp parallel for schedule(static) reduction(|| : exceeded) num_threads(threads_used_)
     for (std::int32_t i = 0; i < n; ++i) {
         if (forced[i] < quiet_before) {
             x[i] += c1 * vx[i] - c0 * vx[i];
@@ -410,7 +413,7 @@ void Simulation::pair_forces() {
     double* __restrict ctp = nl_.ct_prev.data();
     double* __restrict pfn = nl_.fn.data();
     double* __restrict pft = nl_.ft.data();
-    const int nthreads = std::max(1, p_.threads);
+    const int nthreads = threads_used_;
     if (static_cast<int>(pair_records_.size()) != nthreads) pair_records_.assign(nthreads, {});
 
         // Phase 1 (parallel over i, contiguous blocks): distance checks and the contact law.
@@ -428,12 +431,16 @@ void Simulation::pair_forces() {
                 // Minimum image by branch (the same value as adding the stored image shift,
                 // without reading it: the distance loop is memory-bound).
                 double dx = xi - x[k];
-                if (dx > half_lx) dx += -lx;
-                else if (dx < -half_lx) dx += lx;
+                if (dx > half_lx)
+                    dx += -lx;
+                else if (dx < -half_lx)
+                    dx += lx;
                 double dy = yi - y[k];
                 if (periodic_y) {
-                    if (dy > half_ly) dy += -ly;
-                    else if (dy < -half_ly) dy += ly;
+                    if (dy > half_ly)
+                        dy += -ly;
+                    else if (dy < -half_ly)
+                        dy += ly;
                 }
                 const double r2 = dx * dx + dy * dy;
                 if (r2 >= d2) {

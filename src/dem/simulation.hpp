@@ -104,6 +104,8 @@ class Simulation {
     double spring_energy() const { return spring_normal_ + spring_tangential_; }
     WallSums take_wall_sums();
     std::int64_t rebuilds() const { return rebuilds_; }
+    // Threads the engine really uses (1 below DemParams::parallel_min_particles).
+    int threads_used() const { return threads_used_; }
     const NeighborList& neighbor_list() const { return nl_; }
     const std::vector<WallContact>& wall_contacts() const { return wall_contacts_; }
     // The contacts of the current step (after advance()).
@@ -160,6 +162,7 @@ class Simulation {
     std::vector<std::int64_t> id_;               // identity of the particle in each slot
     std::vector<std::vector<PairRecord>> pair_records_; // per thread, reused every step
     double cutoff_ = 0, half_skin2_ = 0;
+    int threads_used_ = 1;
     std::int64_t step_ = 0, rebuilds_ = 0;
     bool first_step_ = true;
     Energetics en_;

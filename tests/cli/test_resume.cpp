@@ -38,13 +38,13 @@ TEST(Resume, InterruptedAndResumedRunWritesTheSameBytes) {
         fs::temp_directory_path() / ("granshear_resume_" + std::to_string(::getpid()));
     fs::remove_all(base);
     for (int threads : {1, 2}) {
-        const std::string args =
-            kPaper +
-            " -q --set system.n_particles=1500 --set run.t_end=6 "
-            "--set run.threads=" +
-            std::to_string(threads) +
-            " --set run.checkpoint_interval=2 --set output.snapshot_times=[0,3,6] "
-            "--set fields.times=[2,5] --set fields.window=1";
+        const std::string args = kPaper +
+                                 " -q --set system.n_particles=1500 --set run.t_end=6 "
+                                 "--set run.threads=" +
+                                 std::to_string(threads) +
+                                 " --set run.parallel_min_particles=0 --set "
+                                 "run.checkpoint_interval=2 --set output.snapshot_times=[0,3,6] "
+                                 "--set fields.times=[2,5] --set fields.window=1";
         const auto a = base / ("a" + std::to_string(threads)),
                    b = base / ("b" + std::to_string(threads));
         ASSERT_EQ(run("dem " + args + " --out " + a.string()), 0);

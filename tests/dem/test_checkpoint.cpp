@@ -17,6 +17,7 @@ dem::DemParams small_channel(int threads) {
     p.system.channel_width = 40;
     p.system.area_fraction = 0.2;
     p.threads = threads;
+    p.parallel_min_particles = 0; // really use the threads, however small the test system
     return p;
 }
 
