@@ -42,31 +42,35 @@ inline std::string slurp(const fs::path& p) {
 // The figures of the paper the report must contain (file names written by
 // analysis/reproduce_report.py).
 inline const std::vector<std::string>& required_figures() {
-    static const std::vector<std::string> f = {
-        "fig02_configurations.png", "fig03_energy.png",         "fig04_uy.png",
-        "fig05_initial_fit.png",    "fig06_nu_dem_hydro.png",   "fig07_theta_ux_uy.png",
-        "fig08_simplified.png",     "fig09_steady_frictionless.png",
-        "fig10_steady_tangential.png", "fig11_beta.png"};
+    static const std::vector<std::string> f = {"fig02_configurations.png",
+                                               "fig03_energy.png",
+                                               "fig04_uy.png",
+                                               "fig05_initial_fit.png",
+                                               "fig06_nu_dem_hydro.png",
+                                               "fig07_theta_ux_uy.png",
+                                               "fig08_simplified.png",
+                                               "fig09_steady_frictionless.png",
+                                               "fig10_steady_tangential.png",
+                                               "fig11_beta.png"};
     return f;
 }
 
 // The table rows the issue asks for (a prefix of the "quantity" column each).
 inline const std::vector<std::string>& required_rows() {
-    static const std::vector<std::string> r = {
-        "e_bar",
-        "e (Yoon-Jenkins)",
-        "beta_0",
-        "cot gamma_c",
-        "contact fraction",
-        "multi-body fraction",
-        "nu at the cluster centre",
-        "compact central cluster",
-        "time to the steady state",
-        "fitted p, tau",
-        "measured p, tau",
-        "energy balance of the paper's fitted",
-        "energy balance of our fitted",
-        "hydro time-rescaling factor"};
+    static const std::vector<std::string> r = {"e_bar",
+                                               "e (Yoon-Jenkins)",
+                                               "beta_0",
+                                               "cot gamma_c",
+                                               "contact fraction",
+                                               "multi-body fraction",
+                                               "nu at the cluster centre",
+                                               "compact central cluster",
+                                               "time to the steady state",
+                                               "fitted p, tau",
+                                               "measured p, tau",
+                                               "energy balance of the paper's fitted",
+                                               "energy balance of our fitted",
+                                               "hydro time-rescaling factor"};
     return r;
 }
 
