@@ -1,5 +1,7 @@
 // Bad input across the subcommands (issue 8): every case gives a clear message naming the
 // key or file, exit code 2, and no crash.
+#include "cli_runner.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -12,20 +14,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-    int code;
-    std::string output;
-};
-
+using Result = gs::test::CliResult;
 Result run(const std::string& args) {
-    const std::string cmd = std::string(GRANSHEAR_BINARY) + " " + args + " 2>&1";
-    FILE* f = popen(cmd.c_str(), "r");
-    std::string out;
-    char buf[4096];
-    while (std::fgets(buf, sizeof buf, f))
-        if (out.size() < 100000) out += buf;
-    const int status = pclose(f);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
+    return gs::test::run_cli(args);
 }
 
 class BadInput : public ::testing::Test {

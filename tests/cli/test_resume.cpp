@@ -1,6 +1,8 @@
 // Interrupt and resume `granshear dem` (issue 8): the resumed run's output files are
 // bit-identical to an uninterrupted run's, for 1 and 2 threads; damaged checkpoints are
 // refused with exit code 2.
+#include "cli_runner.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -14,15 +16,9 @@ namespace fs = std::filesystem;
 
 namespace {
 int run(const std::string& args, std::string* output = nullptr) {
-    const std::string cmd = std::string(GRANSHEAR_BINARY) + " " + args + " 2>&1";
-    FILE* f = popen(cmd.c_str(), "r");
-    std::string out;
-    char buf[4096];
-    while (std::fgets(buf, sizeof buf, f))
-        out += buf;
-    const int status = pclose(f);
-    if (output) *output = out;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    auto r = gs::test::run_cli(args);
+    if (output) *output = r.output;
+    return r.code;
 }
 std::string slurp(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);

@@ -1,5 +1,7 @@
 // `granshear dem` from the outside: configuration errors name the key and exit with 2; a
 // short run writes its documented outputs.
+#include "cli_runner.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -12,19 +14,9 @@
 namespace fs = std::filesystem;
 
 namespace {
-struct Result {
-    int code;
-    std::string output;
-};
+using Result = gs::test::CliResult;
 Result run(const std::string& args) {
-    const std::string cmd = std::string(GRANSHEAR_BINARY) + " " + args + " 2>&1";
-    FILE* f = popen(cmd.c_str(), "r");
-    std::string out;
-    char buf[4096];
-    while (std::fgets(buf, sizeof buf, f))
-        out += buf;
-    const int status = pclose(f);
-    return {WEXITSTATUS(status), out};
+    return gs::test::run_cli(args);
 }
 const std::string kPaper = std::string(GRANSHEAR_SOURCE_DIR) + "/configs/paper.toml";
 fs::path tmpdir(const std::string& name) {

@@ -1,6 +1,8 @@
 // `granshear dem` writes the coarse-grained outputs: profiles at the requested times with the
 // columns the hydro solver reads, 2D fields, the steady profile with errors, stress.csv,
 // contacts.csv and the summary keys; bad [fields] input names the key and exits with 2.
+#include "cli_runner.hpp"
+
 #include <gtest/gtest.h>
 
 #include "core/io.hpp"
@@ -16,19 +18,9 @@
 namespace fs = std::filesystem;
 
 namespace {
-struct Result {
-    int code;
-    std::string output;
-};
+using Result = gs::test::CliResult;
 Result run(const std::string& args) {
-    const std::string cmd = std::string(GRANSHEAR_BINARY) + " " + args + " 2>&1";
-    FILE* f = popen(cmd.c_str(), "r");
-    std::string out;
-    char buf[4096];
-    while (std::fgets(buf, sizeof buf, f))
-        out += buf;
-    const int status = pclose(f);
-    return {WEXITSTATUS(status), out};
+    return gs::test::run_cli(args);
 }
 const std::string kPaper = std::string(GRANSHEAR_SOURCE_DIR) + "/configs/paper.toml";
 fs::path tmpdir(const std::string& name) {
