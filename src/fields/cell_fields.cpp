@@ -23,7 +23,7 @@ void CellFieldAccumulator::add_sample(const dem::Particles& p) {
         double x = p.x[i] - std::floor(p.x[i] / lx) * lx;
         const int ix = grid_.column(x);
         const int iy = grid_.y.index(p.y[i]);
-        bins_[iy * grid_.nx + ix].add(x - grid_.centre_x(ix), p.y[i] - grid_.y.centre(iy), p.vx[i],
+        bins_[iy * grid_.nx + ix].add(x - grid_.centre_x(ix), grid_.y.offset(p.y[i]), p.vx[i],
                                       p.vy[i]);
     }
     ++samples_;

@@ -27,6 +27,13 @@ struct SlabGrid {
     // Slab holding y: wrapped when periodic, else clamped to [0, n) (a centre on the far edge
     // belongs to the last slab).
     int index(double y) const { return fold(static_cast<int>(std::floor((y - y_min) / width))); }
+    // y relative to the centre of the slab holding it.  Periodic: the centre of its image on
+    // the unbounded line, so a disk a little past the seam (positions are wrapped only at
+    // neighbour-list rebuilds) has the offset of its image, not one of about a box length.
+    double offset(double y) const {
+        const int k = static_cast<int>(std::floor((y - y_min) / width));
+        return y - centre(periodic ? k : fold(k));
+    }
     // An index on the unbounded slab line mapped onto the grid.
     int fold(int k) const {
         if (periodic) {

@@ -22,7 +22,7 @@ void SlabProfileAccumulator::add_sample(const dem::Particles& p,
                                         const std::vector<dem::ContactRecord>& contacts) {
     for (std::size_t i = 0; i < p.size(); ++i) {
         const int k = grid_.index(p.y[i]);
-        bins_[k].add(0.0, p.y[i] - grid_.centre(k), p.vx[i], p.vy[i]);
+        bins_[k].add(0.0, grid_.offset(p.y[i]), p.vx[i], p.vy[i]);
     }
     for (const auto& c : contacts) {
         const auto v = contact_virial(c);

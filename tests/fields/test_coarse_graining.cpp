@@ -194,3 +194,40 @@ TEST(Stress, ContactVirialIsSharedAlongTheBranchOverTheSlabs) {
     EXPECT_NEAR(q.P_yy[0], 0.2 / 0.8 * 0.8 / area, 1e-15);         // [-5, -4.8]
     EXPECT_NEAR(q.P_yy[per.n - 1], 0.6 / 0.8 * 0.8 / area, 1e-15); // [4.4, 5]
 }
+
+TEST(CoarseGraining, PeriodicImagesPastTheSeamGiveTheSameProfile) {
+    // Positions are wrapped only at neighbour-list rebuilds, so a disk can sit a little past
+    // the seam of a periodic box.  Moving disks to their image there must change nothing:
+    // each is binned, and offset within its slab, as its image.
+    const double lx = 30.0, ly = 20.0;
+    const auto slabs = fields::SlabGrid::spanning(-ly / 2, ly, 1.0, true);
+    const auto cells = fields::CellGrid::spanning(lx, 1.0, slabs);
+    auto p = random_config(3000, lx, -ly / 2, ly / 2, 17, [](double, double y, auto& rng) {
+        std::normal_distribution<double> g(0.0, 0.3);
+        return std::pair<double, double>{0.05 * y + g(rng), g(rng)};
+    });
+    auto moved = p;
+    int n_moved = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (p.y[i] < -ly / 2 + 0.3) {
+            moved.y[i] += ly;
+            ++n_moved;
+        }
+    ASSERT_GT(n_moved, 20);
+    fields::SlabProfileAccumulator a(slabs, lx), b(slabs, lx);
+    a.add_sample(p, {});
+    b.add_sample(moved, {});
+    fields::CellFieldAccumulator ca(cells), cb(cells);
+    ca.add_sample(p);
+    cb.add_sample(moved);
+    const auto pa = a.profile(), pb = b.profile();
+    for (int k = 0; k < slabs.n; ++k) {
+        EXPECT_EQ(pa.counts[k], pb.counts[k]) << k;
+        EXPECT_NEAR(pa.u_x[k], pb.u_x[k], 1e-12) << k;
+        EXPECT_NEAR(pa.theta[k], pb.theta[k], 1e-12) << k;
+        EXPECT_NEAR(pa.P_xy_kinetic[k], pb.P_xy_kinetic[k], 1e-12) << k;
+    }
+    const auto fa = ca.fields(), fb = cb.fields();
+    for (int c = 0; c < cells.cells(); ++c)
+        EXPECT_NEAR(fa.theta[c], fb.theta[c], 1e-12) << c;
+}
