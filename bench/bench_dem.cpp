@@ -2,7 +2,8 @@
 // States: "dilute" (the random initial gas, t < 5) and "clustered" (a late state: the
 // particle positions and velocities of a snapshot at t >= 200 from a paper run, given by
 // GRANSHEAR_LATE_SNAPSHOT, default out/paper-dem/snapshots/t=380.csv).
-// Usage: bench_dem [--benchmark_filter=...]; threads are the benchmark argument.
+// Usage: bench_dem [--benchmark_filter=...].  Arguments: threads, then the free flight
+// (1: lazy, the default engine; 0: sweep, every disk integrated every step).
 #include "core/io.hpp"
 #include "dem/simulation.hpp"
 
@@ -17,15 +18,16 @@ using namespace gs;
 
 namespace {
 
-dem::DemParams paper(int threads) {
+dem::DemParams paper(int threads, bool lazy) {
     dem::DemParams p; // defaults are the paper's parameters
     p.threads = threads;
+    p.lazy_free_flight = lazy;
     p.parallel_min_particles = 0; // measure the threads even where they do not pay off
     return p;
 }
 
-dem::Simulation make_state(const std::string& state, int threads) {
-    auto p = paper(threads);
+dem::Simulation make_state(const std::string& state, int threads, bool lazy) {
+    auto p = paper(threads, lazy);
     if (state == "dilute") {
         dem::Simulation sim(p);
         sim.advance(2500); // t = 1: collisions under way
@@ -47,10 +49,11 @@ dem::Simulation make_state(const std::string& state, int threads) {
 
 void run(benchmark::State& st, const std::string& state) {
     const int threads = static_cast<int>(st.range(0));
+    const bool lazy = st.range(1) != 0;
     omp_set_num_threads(threads);
     std::unique_ptr<dem::Simulation> sim;
     try {
-        sim = std::make_unique<dem::Simulation>(make_state(state, threads));
+        sim = std::make_unique<dem::Simulation>(make_state(state, threads, lazy));
     } catch (const std::exception& e) {
         st.SkipWithError(e.what());
         return;
@@ -63,8 +66,11 @@ void run(benchmark::State& st, const std::string& state) {
     st.counters["ns_per_particle_step"] =
         benchmark::Counter(ps * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
     st.counters["N"] = static_cast<double>(sim->particles().size());
-    st.counters["threads"] = threads;
-    st.SetLabel(state);
+    st.counters["threads"] = sim->threads_used();
+    st.counters["active_fraction"] =
+        static_cast<double>(sim->integrated_particle_steps()) /
+        (static_cast<double>(sim->step_count()) * static_cast<double>(sim->particles().size()));
+    st.SetLabel(state + (lazy ? " lazy" : " sweep"));
 }
 
 // The unavoidable work: one pass that reads and writes the state arrays as the AB2
@@ -104,8 +110,9 @@ void floor_pass(benchmark::State& st) {
 void scaling(benchmark::State& st) {
     const auto n = st.range(0);
     const int threads = static_cast<int>(st.range(1));
+    const bool lazy = st.range(2) != 0;
     omp_set_num_threads(threads);
-    auto p = paper(threads);
+    auto p = paper(threads, lazy);
     p.system.n_particles = n;
     p.system.channel_width = 180.0 * std::sqrt(static_cast<double>(n) / 5000.0);
     dem::Simulation sim(p);
@@ -117,22 +124,21 @@ void scaling(benchmark::State& st) {
     st.counters["ns_per_particle_step"] =
         benchmark::Counter(ps * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
     st.counters["N"] = static_cast<double>(n);
-    st.counters["threads"] = threads;
+    st.counters["threads"] = sim.threads_used();
+    st.SetLabel(lazy ? "lazy" : "sweep");
 }
 
 BENCHMARK_CAPTURE(run, dilute, std::string("dilute"))
-    ->Arg(1)
-    ->Arg(2)
+    ->ArgsProduct({{1, 2}, {1, 0}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK_CAPTURE(run, clustered, std::string("clustered"))
-    ->Arg(1)
-    ->Arg(2)
+    ->ArgsProduct({{1, 2}, {1, 0}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(floor_pass)->Unit(benchmark::kMicrosecond);
 BENCHMARK(scaling)
-    ->ArgsProduct({{5000, 50000, 200000, 1000000}, {1, 2}})
+    ->ArgsProduct({{5000, 50000, 200000, 1000000}, {1, 2}, {1, 0}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(2.0);

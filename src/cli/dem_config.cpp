@@ -61,6 +61,11 @@ dem::DemParams dem_params_from_config(core::Config& cfg) {
     p.parallel_min_particles = cfg.get_int("run.parallel_min_particles", p.parallel_min_particles);
     if (p.parallel_min_particles < 0)
         cfg.fail("run.parallel_min_particles", "must not be negative");
+    const auto free_flight = cfg.get_string("run.free_flight", "lazy");
+    if (free_flight != "lazy" && free_flight != "sweep")
+        cfg.fail("run.free_flight",
+                 fmt::format("must be \"lazy\" or \"sweep\" (got \"{}\")", free_flight));
+    p.lazy_free_flight = free_flight == "lazy";
 
     auto errors = dem::validate_and_derive(p);
     if (!errors.empty()) {

@@ -24,6 +24,7 @@ Simulation::Simulation(const DemParams& params, RestoreTag) : p_(params) {
 }
 
 std::vector<std::uint8_t> Simulation::checkpoint() const {
+    sync_positions();
     Writer w;
     w.pod(static_cast<std::uint64_t>(s_.size()));
     w.pod(step_);
@@ -59,6 +60,20 @@ std::vector<std::uint8_t> Simulation::checkpoint() const {
     w.pod(spring_tangential_);
     w.pod(max_overlap_);
     w.pod(max_overlap_particle_);
+    // Lazy free flight (empty for the sweep); the full list is rebuilt from the half list.
+    w.vec(active_);
+    w.vec(anchor_x_);
+    w.vec(anchor_y_);
+    w.vec(hx_);
+    w.vec(hy_);
+    w.vec(anchor_step_);
+    w.vec(generation_);
+    w.pod(calendar_base_);
+    w.pod(rebuild_due_);
+    w.pod(integrated_particle_steps_);
+    w.pod(static_cast<std::uint64_t>(calendar_.size()));
+    for (const auto& bucket : calendar_)
+        w.vec(bucket);
 
     return core::frame_blob(kMagic, kCheckpointVersion, w.out);
 }
@@ -111,6 +126,28 @@ Simulation Simulation::from_checkpoint(const DemParams& params,
     r.pod(sim.spring_tangential_);
     r.pod(sim.max_overlap_);
     r.pod(sim.max_overlap_particle_);
+    const std::uint64_t lazy_n = params.lazy_free_flight ? n : 0;
+    r.vec(sim.active_, lazy_n);
+    r.vec(sim.anchor_x_, lazy_n);
+    r.vec(sim.anchor_y_, lazy_n);
+    r.vec(sim.hx_, lazy_n);
+    r.vec(sim.hy_, lazy_n);
+    r.vec(sim.anchor_step_, lazy_n);
+    r.vec(sim.generation_, lazy_n);
+    r.pod(sim.calendar_base_);
+    r.pod(sim.rebuild_due_);
+    r.pod(sim.integrated_particle_steps_);
+    std::uint64_t buckets;
+    r.pod(buckets);
+    if (buckets > (1u << 20)) throw std::invalid_argument("checkpoint: corrupt wake calendar");
+    sim.calendar_.resize(buckets);
+    for (auto& bucket : sim.calendar_) {
+        r.vec(bucket);
+        for (const auto& wk : bucket)
+            if (wk.i < 0 || wk.j < 0 || static_cast<std::uint64_t>(wk.i) >= n ||
+                static_cast<std::uint64_t>(wk.j) >= n)
+                throw std::invalid_argument("checkpoint: corrupt wake calendar");
+    }
     if (!r.done()) throw std::invalid_argument("checkpoint has trailing data");
     // Structural sanity of the neighbour list (indices in range, CSR monotone).
     for (std::uint64_t i = 0; i < n; ++i)
@@ -124,10 +161,16 @@ Simulation Simulation::from_checkpoint(const DemParams& params,
     for (auto k : sim.near_wall_)
         if (k < 0 || static_cast<std::uint64_t>(k) >= n)
             throw std::invalid_argument("checkpoint: corrupt wall list");
+    if (params.lazy_free_flight) {
+        sim.build_full_list();
+        for (std::uint64_t i = 0; i < n; ++i)
+            if (sim.active_[i]) sim.active_list_.push_back(static_cast<std::int32_t>(i));
+    }
     return sim;
 }
 
 std::string Simulation::health_problem(double max_overlap) const {
+    sync_positions();
     const std::size_t n = s_.size();
     const double ylim = 0.5 * box_.ly;
     for (std::size_t i = 0; i < n; ++i) {

@@ -55,6 +55,11 @@ struct DemParams {
     // Smaller systems run on one thread whatever `threads` says (docs/dem.md: the parallel
     // step only pays off from a few 1e4 particles on this kind of machine).
     std::int64_t parallel_min_particles = 20000;
+    // Free flight (docs/dem.md, "Lazy free flight"): true advances a disk that feels no force
+    // analytically, x = x_a + k dx, and integrates only the disks near a contact step by step;
+    // false sweeps every disk every step (the reference path).  Both are the same AB2 scheme;
+    // they differ by the rounding of x_a + k dx against k repeated additions.
+    bool lazy_free_flight = true;
 };
 
 // Fills the derived quantities (box size) and returns human-readable problems, each

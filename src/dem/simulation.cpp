@@ -49,6 +49,8 @@ void Simulation::setup() {
     // 1.9x faster at N = 50000), so small systems run on one thread.
     threads_used_ =
         p_.system.n_particles >= p_.parallel_min_particles ? std::max(1, p_.threads) : 1;
+    // Lazy free flight runs on one thread: its per-step work is the few active disks.
+    if (p_.lazy_free_flight) threads_used_ = 1;
     half_skin2_ = 0.25 * p_.neighbor.skin * p_.neighbor.skin;
     if (p_.wall.enabled) {
         n_wall_disks_ = std::max(1, static_cast<int>(std::lround(box_.lx / p_.wall.disk_spacing)));
@@ -164,6 +166,7 @@ void Simulation::reset_history() {
             id_[i] = static_cast<std::int64_t>(i);
     }
     wall_contacts_.clear();
+    if (p_.lazy_free_flight) reset_lazy();
     rebuild();
     first_step_ = true;
     std::fill(s_.ax.begin(), s_.ax.end(), 0.0);
@@ -258,6 +261,13 @@ void Simulation::spatial_sort() {
         permute(*v);
     permute(last_forced_step_);
     permute(id_);
+    if (p_.lazy_free_flight) {
+        for (auto* v : {&anchor_x_, &anchor_y_, &hx_, &hy_})
+            permute(*v);
+        permute(anchor_step_);
+        permute(generation_);
+        permute(active_);
+    }
     // Wall contact keys carry the particle index.
     const std::int64_t nw = n_wall_disks_;
     for (auto& c : wall_contacts_) {
@@ -269,6 +279,10 @@ void Simulation::spatial_sort() {
 }
 
 void Simulation::rebuild() {
+    if (p_.lazy_free_flight) {
+        rebuild_lazy();
+        return;
+    }
     const std::size_t n = s_.size();
     for (std::size_t i = 0; i < n; ++i) {
         s_.x[i] = wrap(s_.x[i], box_.lx);
@@ -290,6 +304,11 @@ void Simulation::rebuild() {
 }
 
 void Simulation::advance(std::int64_t steps) {
+    if (p_.lazy_free_flight) {
+        for (std::int64_t k = 0; k < steps; ++k)
+            advance_lazy();
+        return;
+    }
     for (std::int64_t k = 0; k < steps; ++k) {
         integrate();
         ++step_;
@@ -361,7 +380,10 @@ void Simulation::compute_forces() {
     power_now_[0] = power_now_[1] = power_now_[2] = 0;
     wall_power_now_[0] = wall_power_now_[1] = 0;
     spring_normal_ = spring_tangential_ = 0;
-    pair_forces();
+    if (p_.lazy_free_flight)
+        pair_forces_active();
+    else
+        pair_forces();
     if (p_.wall.enabled) wall_forces();
     // Energy bookkeeping: trapezoidal rule between the previous force pass and this one.
     const double dt = p_.dt;
@@ -541,7 +563,15 @@ void Simulation::wall_forces() {
     wall_contacts_next_.clear();
     std::size_t old = 0;
     double pdn = 0, pdt = 0, pwt = 0, spring_n = 0, spring_t = 0;
+    const std::size_t active_before = active_list_.size();
     for (const std::int32_t i : near_wall_) {
+        if (p_.lazy_free_flight && !active_[i]) {
+            // A free disk within reach of a row starts being integrated now.
+            const double yf = free_y(i, step_);
+            const double d0 = yf - walls_[0].y_line, d1 = yf - walls_[1].y_line;
+            if (d0 * d0 >= reach2 && d1 * d1 >= reach2) continue;
+            wake(i, step_);
+        }
         const double xi = s_.x[i], yi = s_.y[i];
         for (int side = 0; side < 2; ++side) {
             Wall& w = walls_[side];
@@ -606,6 +636,7 @@ void Simulation::wall_forces() {
         }
     }
     wall_contacts_.swap(wall_contacts_next_);
+    if (p_.lazy_free_flight) merge_woken(active_before);
     power_now_[0] += pdn;
     power_now_[1] += pdt;
     power_now_[2] += pwt;

@@ -90,11 +90,18 @@ class Simulation {
     std::int64_t step_count() const { return step_; }
     const DemParams& params() const { return p_; }
     const Box& box() const { return box_; }
-    const Particles& particles() const { return s_; }
+    // Positions of disks in lazy free flight are brought up to date first (docs/dem.md).
+    const Particles& particles() const {
+        sync_positions();
+        return s_;
+    }
     // Identity (index in the initial state) of the particle at each position of the arrays;
     // the identity map unless the system is large enough for spatial sorting.
     const std::vector<std::int64_t>& ids() const { return id_; }
-    Particles& mutable_particles() { return s_; } // tests only; call reset_history() after
+    Particles& mutable_particles() { // tests only; call reset_history() after
+        sync_positions();
+        return s_;
+    }
     const Wall& wall(int side) const { return walls_[side]; }
     int wall_disk_count() const { return n_wall_disks_; }
     double wall_disk_spacing() const { return wall_spacing_; }
@@ -104,6 +111,10 @@ class Simulation {
     double spring_energy() const { return spring_normal_ + spring_tangential_; }
     WallSums take_wall_sums();
     std::int64_t rebuilds() const { return rebuilds_; }
+    // Lazy free flight: disks integrated step by step at the current step, and the
+    // particle-steps integrated so far (the rest were advanced analytically).
+    std::int64_t active_count() const { return static_cast<std::int64_t>(active_list_.size()); }
+    std::int64_t integrated_particle_steps() const { return integrated_particle_steps_; }
     // Threads the engine really uses (1 below DemParams::parallel_min_particles).
     int threads_used() const { return threads_used_; }
     const NeighborList& neighbor_list() const { return nl_; }
@@ -120,7 +131,7 @@ class Simulation {
     // a format version and a checksum.  A simulation restored from them continues
     // bit-identically.  from_checkpoint throws std::invalid_argument with the reason for a
     // truncated, corrupted, foreign or mismatched (other N) checkpoint.
-    static constexpr std::uint32_t kCheckpointVersion = 2;
+    static constexpr std::uint32_t kCheckpointVersion = 3;
     std::vector<std::uint8_t> checkpoint() const;
     static Simulation from_checkpoint(const DemParams& params,
                                       const std::vector<std::uint8_t>& bytes);
@@ -148,9 +159,31 @@ class Simulation {
     void place_random();
     void spatial_sort();
 
+    // Lazy free flight (free_flight.cpp).  A free disk i moves on x = anchor_x_[i] +
+    // (n - anchor_step_[i]) hx_[i]; only the active ones are integrated.
+    struct Wake {
+        std::int32_t i, j;    // the pair predicted to touch
+        std::uint32_t gi, gj; // their generations when predicted (stale when changed)
+    };
+    void advance_lazy();
+    void integrate_active();
+    void pair_forces_active();
+    void rebuild_lazy();
+    void build_full_list();
+    void wake(std::int32_t i, std::int64_t step);
+    void merge_woken(std::size_t first);
+    // Step at which the free disks i and j (positions at `step`) may first touch, or -1.
+    std::int64_t predict_touch(std::int32_t i, std::int32_t j, std::int64_t step, double xi,
+                               double yi, double xj, double yj) const;
+    void schedule(const Wake& w, std::int64_t at);
+    double free_x(std::int32_t i, std::int64_t step) const;
+    double free_y(std::int32_t i, std::int64_t step) const;
+    void sync_positions() const;
+    void reset_lazy();
+
     DemParams p_;
     Box box_;
-    Particles s_;
+    mutable Particles s_; // mutable: sync_positions() fills in free-flight positions
     NeighborList nl_;
     Wall walls_[2];
     int n_wall_disks_ = 0;
@@ -175,6 +208,22 @@ class Simulation {
     double spring_normal_ = 0, spring_tangential_ = 0; // stored contact energy at this step
     double max_overlap_ = 0;
     std::int32_t max_overlap_particle_ = -1;
+
+    // Lazy free flight state.
+    std::vector<std::uint8_t> active_;      // 1: integrated step by step
+    std::vector<std::int32_t> active_list_; // the active disks, ascending
+    std::vector<std::int32_t> woken_;       // woken during the current force pass
+    std::vector<double> anchor_x_, anchor_y_, hx_, hy_;
+    std::vector<std::int64_t> anchor_step_;
+    std::vector<std::uint32_t> generation_;
+    std::vector<std::int32_t> full_start_, full_j_, full_q_; // both directions, half-list slot
+    std::vector<std::vector<Wake>> calendar_; // bucket k: wakes due at step calendar_base_ + k
+    std::int64_t calendar_base_ = 0;
+    std::int64_t rebuild_due_ = 0; // the free disks may have moved skin/2 by this step
+    std::int64_t integrated_particle_steps_ = 0;
+    mutable std::int64_t synced_step_ = -1;
+    std::vector<std::pair<std::int32_t, PairRecord>> lazy_records_;    // (half-list slot, record)
+    std::vector<std::pair<std::int32_t, std::int64_t>> pending_wakes_; // (partner, step)
 };
 
 } // namespace gs::dem

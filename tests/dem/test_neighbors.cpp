@@ -80,6 +80,9 @@ TEST(NeighborList, FindsExactlyTheBruteForceContacts) {
             }
             EXPECT_GT(seen, 0u) << "the test saw no contact at all";
             EXPECT_GT(sim.rebuilds(), 2);
+            // The default engine (lazy free flight) left disks free: its wake-up logic was
+            // tested, not bypassed.
+            EXPECT_LT(sim.integrated_particle_steps(), 20 * 250 * p.system.n_particles);
         }
     }
 }

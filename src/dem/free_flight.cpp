@@ -1,0 +1,469 @@
+// Lazy free flight (docs/dem.md, "Lazy free flight").
+//
+// Under 1 % of the disks touch another at an instant.  A disk that has felt no force for
+// three force passes has a_n = a_{n-1} = 0 and v_n = v_{n-1}, so AB2 moves it by the same
+// dx = (3/2) dt v - (1/2) dt v every step: x_{n+k} = x_n + k dx, a straight line that AB2
+// integrates exactly.  Such a disk is "free": it is not touched per step; its position is
+// x_a + k dx, computed when somebody needs it.  Only the active disks (near a contact) are
+// integrated and searched for contacts every step.
+//
+// Exactly the same physics as the sweep, by construction:
+//  - a pair with an active member is checked at every step, as in the sweep; a free partner
+//    found touching is woken at that step (before any force acts on it);
+//  - a pair of two free disks moves rigidly, so the step at which it may first touch is
+//    solved from |d + k w| = sigma (inflated by 1e-6 and taken two steps early, which covers
+//    the rounding); both are woken then;
+//  - a free disk within reach of a wall row is woken by the wall pass (the rows are few);
+//  - the Verlet list stays valid: each free disk's displacement is |dx| k, so the step at
+//    which it could have moved skin/2 is known in advance; the list is rebuilt by then.
+// The only difference from the sweep is the rounding of x_a + k dx against k additions of dx
+// (1e-16 relative), which tests/dem/test_free_flight.cpp bounds.
+#include "dem/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gs::dem {
+
+namespace {
+// Longest interval between two rebuilds (the size of the wake calendar).
+constexpr std::int64_t kMaxInterval = 4096;
+// Wakes are scheduled this many steps before the predicted touch.
+constexpr std::int64_t kWakeMargin = 2;
+// The predicted touch uses sigma (1 + kInflate): a rounding error in the prediction cannot
+// make it miss a touch.
+constexpr double kInflate = 1e-6;
+
+inline double wrap(double x, double l) {
+    x = std::fmod(x, l);
+    return x < 0 ? x + l : x;
+}
+} // namespace
+
+double Simulation::free_x(std::int32_t i, std::int64_t step) const {
+    double x = anchor_x_[i] + static_cast<double>(step - anchor_step_[i]) * hx_[i];
+    // The image nearest to the build position: the frame in which active disks drift.
+    return x + box_.lx * std::nearbyint((x_build_[i] - x) / box_.lx);
+}
+
+double Simulation::free_y(std::int32_t i, std::int64_t step) const {
+    double y = anchor_y_[i] + static_cast<double>(step - anchor_step_[i]) * hy_[i];
+    if (box_.periodic_y) y += box_.ly * std::nearbyint((y_build_[i] - y) / box_.ly);
+    return y;
+}
+
+void Simulation::sync_positions() const {
+    if (!p_.lazy_free_flight || synced_step_ == step_) return;
+    const auto n = static_cast<std::int32_t>(s_.size());
+    for (std::int32_t i = 0; i < n; ++i)
+        if (!active_[i]) {
+            s_.x[i] = free_x(i, step_);
+            s_.y[i] = free_y(i, step_);
+        }
+    synced_step_ = step_;
+}
+
+void Simulation::reset_lazy() {
+    const std::size_t n = s_.size();
+    active_.assign(n, 1);
+    active_list_.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+        active_list_[i] = static_cast<std::int32_t>(i);
+    anchor_x_.assign(n, 0.0);
+    anchor_y_.assign(n, 0.0);
+    hx_.assign(n, 0.0);
+    hy_.assign(n, 0.0);
+    anchor_step_.assign(n, step_);
+    generation_.assign(n, 0);
+    calendar_.clear();
+    calendar_base_ = step_;
+    rebuild_due_ = step_ + kMaxInterval;
+    synced_step_ = -1;
+}
+
+void Simulation::build_full_list() {
+    const auto n = static_cast<std::int32_t>(s_.size());
+    full_start_.assign(static_cast<std::size_t>(n) + 1, 0);
+    for (std::int32_t i = 0; i < n; ++i)
+        for (std::int32_t q = nl_.start[i]; q < nl_.start[i + 1]; ++q) {
+            ++full_start_[i + 1];
+            ++full_start_[nl_.j[q] + 1];
+        }
+    for (std::int32_t i = 0; i < n; ++i)
+        full_start_[i + 1] += full_start_[i];
+    full_j_.resize(static_cast<std::size_t>(full_start_[n]));
+    full_q_.resize(full_j_.size());
+    std::vector<std::int32_t> fill(full_start_.begin(), full_start_.end() - 1);
+    for (std::int32_t i = 0; i < n; ++i)
+        for (std::int32_t q = nl_.start[i]; q < nl_.start[i + 1]; ++q) {
+            const std::int32_t k = nl_.j[q];
+            full_j_[fill[i]] = k;
+            full_q_[fill[i]++] = q;
+            full_j_[fill[k]] = i;
+            full_q_[fill[k]++] = q;
+        }
+}
+
+std::int64_t Simulation::predict_touch(std::int32_t i, std::int32_t j, std::int64_t step, double xi,
+                                       double yi, double xj, double yj) const {
+    double dx = xi - xj, dy = yi - yj;
+    dx -= box_.lx * std::nearbyint(dx / box_.lx);
+    if (box_.periodic_y) dy -= box_.ly * std::nearbyint(dy / box_.ly);
+    const double wx = hx_[i] - hx_[j], wy = hy_[i] - hy_[j]; // per-step change of d
+    const double sigma = p_.system.diameter * (1.0 + kInflate);
+    const double c = dx * dx + dy * dy - sigma * sigma;
+    if (c <= 0) return step;
+    const double b = dx * wx + dy * wy;
+    if (b >= 0) return -1; // receding (or at rest relative to each other)
+    const double a = wx * wx + wy * wy;
+    const double disc = b * b - a * c;
+    if (disc <= 0) return -1;                    // passes by
+    const double k = c / (-b + std::sqrt(disc)); // first root of |d + k w| = sigma, stable form
+    const double horizon = static_cast<double>(rebuild_due_ - step + kWakeMargin + 1);
+    if (!(k < horizon)) return -1; // after the next rebuild, which predicts again
+    return step + static_cast<std::int64_t>(std::floor(k));
+}
+
+void Simulation::schedule(const Wake& w, std::int64_t at) {
+    if (at >= rebuild_due_) return; // the rebuild at rebuild_due_ predicts again
+    const auto slot = static_cast<std::size_t>(at - calendar_base_);
+    calendar_[slot].push_back(w);
+}
+
+// Keeps the active list ascending after wakes appended from `first` on (few: a merge, not a
+// sort of the whole list).
+void Simulation::merge_woken(std::size_t first) {
+    if (first >= active_list_.size()) return;
+    const auto mid = active_list_.begin() + static_cast<std::ptrdiff_t>(first);
+    std::sort(mid, active_list_.end());
+    std::inplace_merge(active_list_.begin(), mid, active_list_.end());
+}
+
+void Simulation::wake(std::int32_t i, std::int64_t step) {
+    if (active_[i]) return;
+    s_.x[i] = free_x(i, step);
+    s_.y[i] = free_y(i, step);
+    // Free flight left a_n = a_{n-1} = 0 and v_{n-1} = v_n: the AB2 history of a free disk.
+    s_.vx_prev[i] = s_.vx[i];
+    s_.vy_prev[i] = s_.vy[i];
+    s_.ax_prev[i] = s_.ay_prev[i] = s_.alpha_prev[i] = 0.0;
+    s_.ax[i] = s_.ay[i] = s_.alpha[i] = 0.0;
+    active_[i] = 1;
+    // Kept active for the next three steps at least (as if it had felt a force now): a
+    // predicted touch is up to kWakeMargin steps ahead.
+    last_forced_step_[i] = step;
+    active_list_.push_back(i);
+}
+
+void Simulation::integrate_active() {
+    const double dt = p_.dt;
+    const double c1 = 1.5 * dt, c0 = 0.5 * dt;
+    const std::int64_t n = step_;
+    const std::int64_t quiet_before = n - 2;
+    const double half_skin2 = half_skin2_, half_skin = std::sqrt(half_skin2_);
+    const double lx = box_.lx, half_lx = 0.5 * lx;
+    const double ly = box_.ly, half_ly = 0.5 * ly;
+    const double reach = 0.5 * (p_.system.diameter + p_.wall.disk_diameter);
+    Particles& s = s_;
+    std::int64_t* forced = last_forced_step_.data();
+    bool exceeded = false;
+    std::size_t kept = 0;
+    auto& pending = pending_wakes_;
+    for (const std::int32_t i : active_list_) {
+        if (forced[i] < quiet_before) {
+            // Try free flight from x_n.
+            const double hx = c1 * s.vx[i] - c0 * s.vx[i];
+            const double hy = c1 * s.vy[i] - c0 * s.vy[i];
+            bool ok = true;
+            if (p_.wall.enabled) {
+                const double margin = reach + 2.0 * std::fabs(hy) + 1e-9;
+                ok = std::fabs(s.y[i] - walls_[0].y_line) >= margin &&
+                     std::fabs(s.y[i] - walls_[1].y_line) >= margin;
+            }
+            pending.clear();
+            if (ok) {
+                hx_[i] = hx;
+                hy_[i] = hy;
+                for (std::int32_t q = full_start_[i]; q < full_start_[i + 1] && ok; ++q) {
+                    const std::int32_t j = full_j_[q];
+                    if (active_[j]) continue; // checked at every step while j is active
+                    const std::int64_t touch =
+                        predict_touch(i, j, n, s.x[i], s.y[i], free_x(j, n), free_y(j, n));
+                    if (touch < 0) continue;
+                    const std::int64_t at = touch - kWakeMargin;
+                    if (at <= n + 1)
+                        ok = false;
+                    else
+                        pending.emplace_back(j, at);
+                }
+            }
+            if (ok) {
+                active_[i] = 0;
+                ++generation_[i];
+                anchor_x_[i] = s.x[i];
+                anchor_y_[i] = s.y[i];
+                anchor_step_[i] = n;
+                // Latest step at which this disk is still within skin/2 of its build position.
+                double dx = s.x[i] - x_build_[i], dy = s.y[i] - y_build_[i];
+                if (dx > half_lx)
+                    dx -= lx;
+                else if (dx < -half_lx)
+                    dx += lx;
+                if (box_.periodic_y) {
+                    if (dy > half_ly)
+                        dy -= ly;
+                    else if (dy < -half_ly)
+                        dy += ly;
+                }
+                const double speed = std::sqrt(hx * hx + hy * hy);
+                if (speed > 0) {
+                    const double room = half_skin * (1.0 - 1e-9) - std::sqrt(dx * dx + dy * dy);
+                    const double k = room > 0 ? std::floor(room / speed) : 0.0;
+                    if (k < static_cast<double>(rebuild_due_ - n))
+                        rebuild_due_ = n + static_cast<std::int64_t>(k);
+                }
+                for (const auto& pw : pending)
+                    schedule({i, pw.first, generation_[i], generation_[pw.first]}, pw.second);
+                continue;
+            }
+        }
+        // Adams-Bashforth 2, exactly as the sweep's full path (simulation.cpp).
+        s.x[i] += c1 * s.vx[i] - c0 * s.vx_prev[i];
+        s.y[i] += c1 * s.vy[i] - c0 * s.vy_prev[i];
+        s.vx_prev[i] = s.vx[i];
+        s.vy_prev[i] = s.vy[i];
+        s.vx[i] += c1 * s.ax[i] - c0 * s.ax_prev[i];
+        s.vy[i] += c1 * s.ay[i] - c0 * s.ay_prev[i];
+        s.omega[i] += c1 * s.alpha[i] - c0 * s.alpha_prev[i];
+        s.ax_prev[i] = s.ax[i];
+        s.ay_prev[i] = s.ay[i];
+        s.alpha_prev[i] = s.alpha[i];
+        s.ax[i] = s.ay[i] = s.alpha[i] = 0.0;
+        double dx = s.x[i] - x_build_[i], dy = s.y[i] - y_build_[i];
+        if (dx > half_lx)
+            dx -= lx;
+        else if (dx < -half_lx)
+            dx += lx;
+        if (box_.periodic_y) {
+            if (dy > half_ly)
+                dy -= ly;
+            else if (dy < -half_ly)
+                dy += ly;
+        }
+        exceeded = exceeded || dx * dx + dy * dy > half_skin2;
+        active_list_[kept++] = i;
+    }
+    active_list_.resize(kept);
+    integrated_particle_steps_ += static_cast<std::int64_t>(kept);
+    for (auto& w : walls_) {
+        w.offset += c1 * w.velocity - c0 * w.velocity_prev;
+        w.offset = wrap(w.offset, box_.lx);
+        w.velocity_prev = w.velocity;
+        w.velocity += c1 * w.accel - c0 * w.accel_prev;
+        w.accel_prev = w.accel;
+    }
+    if (exceeded) rebuild_due_ = std::min(rebuild_due_, n + 1);
+}
+
+void Simulation::rebuild_lazy() {
+    const auto n = static_cast<std::int32_t>(s_.size());
+    for (std::int32_t i = 0; i < n; ++i) {
+        if (!active_[i]) {
+            s_.x[i] = free_x(i, step_);
+            s_.y[i] = free_y(i, step_);
+        }
+        s_.x[i] = wrap(s_.x[i], box_.lx);
+        if (box_.periodic_y) s_.y[i] = wrap(s_.y[i] + 0.5 * box_.ly, box_.ly) - 0.5 * box_.ly;
+    }
+    if (static_cast<std::int64_t>(n) >= p_.neighbor.sort_min_particles && !nl_.start.empty())
+        spatial_sort();
+    x_build_ = s_.x;
+    y_build_ = s_.y;
+    nl_.build(s_.x, s_.y, box_, cutoff_);
+    near_wall_.clear();
+    if (p_.wall.enabled) {
+        const double reach = 0.5 * (p_.system.diameter + p_.wall.disk_diameter) + p_.neighbor.skin;
+        for (std::int32_t i = 0; i < n; ++i)
+            if (std::fabs(s_.y[i]) > 0.5 * box_.ly - reach) near_wall_.push_back(i);
+    }
+    build_full_list();
+    active_list_.clear();
+    for (std::int32_t i = 0; i < n; ++i)
+        if (active_[i]) active_list_.push_back(i);
+    // The next rebuild: before any free disk can have moved skin/2.
+    rebuild_due_ = step_ + kMaxInterval;
+    const double half_skin = std::sqrt(half_skin2_) * (1.0 - 1e-9);
+    for (std::int32_t i = 0; i < n; ++i)
+        if (!active_[i]) {
+            const double speed = std::sqrt(hx_[i] * hx_[i] + hy_[i] * hy_[i]);
+            if (speed > 0) {
+                const double k = std::floor(half_skin / speed);
+                if (k < static_cast<double>(rebuild_due_ - step_))
+                    rebuild_due_ = step_ + static_cast<std::int64_t>(k);
+            }
+        }
+    rebuild_due_ = std::max(rebuild_due_, step_ + 1);
+    for (auto& bucket : calendar_)
+        bucket.clear();
+    calendar_.resize(static_cast<std::size_t>(rebuild_due_ - step_ + 1));
+    calendar_base_ = step_;
+    // Every pair of free disks: when may it touch?
+    for (std::int32_t i = 0; i < n; ++i) {
+        if (active_[i]) continue;
+        for (std::int32_t q = nl_.start[i]; q < nl_.start[i + 1]; ++q) {
+            const std::int32_t k = nl_.j[q];
+            if (active_[k]) continue;
+            const std::int64_t touch =
+                predict_touch(i, k, step_, s_.x[i], s_.y[i], s_.x[k], s_.y[k]);
+            if (touch < 0) continue;
+            schedule({i, k, generation_[i], generation_[k]}, std::max(step_, touch - kWakeMargin));
+        }
+    }
+    synced_step_ = step_;
+    ++rebuilds_;
+}
+
+void Simulation::advance_lazy() {
+    integrate_active();
+    ++step_;
+    if (step_ >= rebuild_due_) rebuild_lazy();
+    const auto slot = step_ - calendar_base_;
+    if (slot >= 0 && slot < static_cast<std::int64_t>(calendar_.size())) {
+        auto& bucket = calendar_[static_cast<std::size_t>(slot)];
+        const std::size_t before = active_list_.size();
+        for (const Wake& w : bucket)
+            if (!active_[w.i] && !active_[w.j] && generation_[w.i] == w.gi &&
+                generation_[w.j] == w.gj) {
+                wake(w.i, step_);
+                wake(w.j, step_);
+            }
+        bucket.clear();
+        merge_woken(before);
+    }
+    compute_forces();
+}
+
+void Simulation::pair_forces_active() {
+    const ContactParams& cp = p_.contact;
+    const double d = p_.system.diameter, d2 = d * d;
+    const double dt = p_.dt;
+    const double lx = box_.lx, ly = box_.ly, half_lx = 0.5 * lx, half_ly = 0.5 * ly;
+    const bool periodic_y = box_.periodic_y;
+    const std::int64_t step = step_;
+    std::uint8_t* touching = nl_.touching.data();
+    double* stretch = nl_.stretch.data();
+    double* ctp = nl_.ct_prev.data();
+    double* pfn = nl_.fn.data();
+    double* pft = nl_.ft.data();
+    const double* vx = s_.vx.data();
+    const double* vy = s_.vy.data();
+    const double* om = s_.omega.data();
+    auto& rec = lazy_records_;
+    rec.clear();
+    woken_.clear();
+    for (const std::int32_t a : active_list_) {
+        const double xa = s_.x[a], ya = s_.y[a];
+        for (std::int32_t f = full_start_[a]; f < full_start_[a + 1]; ++f) {
+            const std::int32_t b = full_j_[f];
+            const bool b_active = active_[b] != 0;
+            if (b_active && b < a) continue; // evaluated from b
+            const double xb = b_active ? s_.x[b] : free_x(b, step);
+            const double yb = b_active ? s_.y[b] : free_y(b, step);
+            // The sweep's orientation: i < k, separation x_i - x_k (simulation.cpp).
+            const std::int32_t i = std::min(a, b), k = std::max(a, b);
+            double dx = i == a ? xa - xb : xb - xa;
+            double dy = i == a ? ya - yb : yb - ya;
+            if (dx > half_lx)
+                dx += -lx;
+            else if (dx < -half_lx)
+                dx += lx;
+            if (periodic_y) {
+                if (dy > half_ly)
+                    dy += -ly;
+                else if (dy < -half_ly)
+                    dy += ly;
+            }
+            const std::int32_t q = full_q_[f];
+            const double r2 = dx * dx + dy * dy;
+            if (r2 >= d2) {
+                if (touching[q]) {
+                    touching[q] = 0;
+                    stretch[q] = 0;
+                }
+                continue;
+            }
+            if (!b_active) woken_.push_back(b);
+            const double r = std::sqrt(r2);
+            const double nx = dx / r, ny = dy / r;
+            const double tx = -ny, ty = nx;
+            const double overlap = d - r;
+            const double arm = 0.5 * r; // docs/dem.md: centre to contact point
+            const double dvx = vx[i] - vx[k], dvy = vy[i] - vy[k];
+            const double v_n = dvx * nx + dvy * ny;
+            const double c_t = dvx * tx + dvy * ty - arm * (om[i] + om[k]);
+            if (!touching[q]) {
+                touching[q] = 1;
+                stretch[q] = initial_tangential_stretch(overlap, v_n, c_t, dt);
+                ctp[q] = c_t;
+            }
+            const ContactOutcome o = linear_spring_dashpot(cp, overlap, v_n, c_t, stretch[q]);
+            PairRecord pr;
+            pr.i = i;
+            pr.k = k;
+            pr.fx = o.fn * nx + o.ft * tx;
+            pr.fy = o.fn * ny + o.ft * ty;
+            pr.torque = -arm * o.ft;
+            pr.power_normal = o.power_normal_damping;
+            pr.power_tangential = o.power_tangential_damping;
+            pr.tangential_work_rate = o.ft * c_t;
+            pr.spring_normal = normal_spring_energy(cp, overlap);
+            pr.spring_tangential = tangential_spring_energy(cp, o.stretch);
+            pr.overlap = overlap;
+            rec.emplace_back(q, pr);
+            pfn[q] = o.fn;
+            pft[q] = o.ft;
+            stretch[q] = o.stretch + dt * (1.5 * c_t - 0.5 * ctp[q]);
+            ctp[q] = c_t;
+        }
+    }
+    // Free disks found touching start being integrated at this step.
+    const std::size_t before = active_list_.size();
+    for (const std::int32_t b : woken_)
+        wake(b, step);
+    merge_woken(before);
+    // Forces applied in pair-slot order: the sweep's order.
+    std::sort(rec.begin(), rec.end(),
+              [](const auto& u, const auto& v) { return u.first < v.first; });
+    const double inv_m = 1.0 / p_.system.mass, inv_i = 1.0 / p_.system.inertia;
+    double* ax = s_.ax.data();
+    double* ay = s_.ay.data();
+    double* al = s_.alpha.data();
+    std::int64_t* forced = last_forced_step_.data();
+    double pdn = 0, pdt = 0, pwt = 0, spring_n = 0, spring_t = 0;
+    for (const auto& [q, pr] : rec) {
+        (void)q;
+        if (pr.overlap > max_overlap_) {
+            max_overlap_ = pr.overlap;
+            max_overlap_particle_ = pr.i;
+        }
+        ax[pr.i] += pr.fx * inv_m;
+        ay[pr.i] += pr.fy * inv_m;
+        ax[pr.k] -= pr.fx * inv_m;
+        ay[pr.k] -= pr.fy * inv_m;
+        al[pr.i] += pr.torque * inv_i;
+        al[pr.k] += pr.torque * inv_i;
+        forced[pr.i] = forced[pr.k] = step;
+        pdn += pr.power_normal;
+        pdt += pr.power_tangential;
+        pwt += pr.tangential_work_rate;
+        spring_n += pr.spring_normal;
+        spring_t += pr.spring_tangential;
+    }
+    power_now_[0] += pdn;
+    power_now_[1] += pdt;
+    power_now_[2] += pwt;
+    spring_normal_ += spring_n;
+    spring_tangential_ += spring_t;
+}
+
+} // namespace gs::dem

@@ -1,0 +1,129 @@
+// Lazy free flight (src/dem/free_flight.cpp) against the sweep, which integrates every disk
+// every step (the reference path, run.free_flight = "sweep").  They are the same AB2 scheme;
+// a free disk's position is x_a + k dx instead of k additions of dx, so the trajectories
+// agree to round-off until chaos amplifies it, and the statistics agree.
+#include "dem/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+using namespace gs;
+
+namespace {
+
+dem::DemParams paper(bool lazy, std::uint64_t seed = 1) {
+    dem::DemParams p; // the paper's system: N = 5000, Delta = 180, friction, bumpy walls
+    p.lazy_free_flight = lazy;
+    p.seed = seed;
+    p.threads = 1;
+    return p;
+}
+
+double max_deviation(const dem::Simulation& a, const dem::Simulation& b) {
+    const auto& s = a.particles();
+    const auto& t = b.particles();
+    double worst = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        double dx = s.x[i] - t.x[i];
+        dx -= a.box().lx * std::round(dx / a.box().lx);
+        worst = std::max({worst, std::fabs(dx), std::fabs(s.y[i] - t.y[i]),
+                          std::fabs(s.vx[i] - t.vx[i]), std::fabs(s.vy[i] - t.vy[i]),
+                          std::fabs(s.omega[i] - t.omega[i])});
+    }
+    return worst;
+}
+
+} // namespace
+
+TEST(FreeFlight, TrajectoryAgreesWithTheSweepToRoundOff) {
+    // A developed gas (t = 1 of the paper run, collisions under way), restarted in both
+    // engines from the same state and run to t + 0.05 (125 steps).
+    dem::Simulation warm(paper(false));
+    warm.advance(2500);
+    const dem::Particles state = warm.particles();
+    dem::Simulation lazy(paper(true), state), sweep(paper(false), state);
+    double worst_first = 0;
+    for (int k = 0; k < 125; ++k) {
+        lazy.advance(1);
+        sweep.advance(1);
+        if (k < 10) worst_first = std::max(worst_first, max_deviation(lazy, sweep));
+    }
+    const double worst = max_deviation(lazy, sweep);
+    EXPECT_LT(worst, 1e-9);
+    // Energy bookkeeping follows the same contacts.
+    EXPECT_NEAR(lazy.energetics().dissipated(), sweep.energetics().dissipated(),
+                1e-9 * (1 + sweep.energetics().dissipated()));
+    EXPECT_EQ(lazy.contacts().size(), sweep.contacts().size());
+    // The lazy engine really left most disks alone.
+    const double integrated = static_cast<double>(lazy.integrated_particle_steps()) /
+                              (125.0 * static_cast<double>(state.size()));
+    EXPECT_LT(integrated, 0.2);
+    RecordProperty("max_deviation_t0.05", std::to_string(worst));
+    RecordProperty("integrated_fraction", std::to_string(integrated));
+    std::printf("lazy vs sweep: max deviation %.3g after 10 steps, %.3g after 125 (t = 0.05); "
+                "integrated fraction %.4f\n",
+                worst_first, worst, integrated);
+}
+
+TEST(FreeFlight, KineticEnergyOverFourSeedsAgreesWithTheSweep) {
+    // The time-averaged kinetic energy over t in [5, 20] of the paper run, four seeds, each
+    // in both engines.  The engines' means must agree within the seed-to-seed standard error.
+    const std::int64_t every = 250; // t = 0.1
+    const std::int64_t from = 12500, to = 50000;
+    double mean[2] = {0, 0}, var[2] = {0, 0}, per_seed[2][4];
+    for (int lazy = 0; lazy < 2; ++lazy)
+        for (int seed = 0; seed < 4; ++seed) {
+            dem::Simulation sim(paper(lazy != 0, 100 + seed));
+            sim.advance(from);
+            double sum = 0;
+            int samples = 0;
+            for (std::int64_t s = from; s < to; s += every) {
+                sim.advance(every);
+                sum += sim.kinetic_energy().total();
+                ++samples;
+            }
+            per_seed[lazy][seed] = sum / samples;
+        }
+    for (int e = 0; e < 2; ++e) {
+        for (double v : per_seed[e])
+            mean[e] += v / 4;
+        for (double v : per_seed[e])
+            var[e] += (v - mean[e]) * (v - mean[e]) / 3;
+    }
+    const double error = std::sqrt((var[0] + var[1]) / 4);
+    std::printf("<E_kin>_[5,20]: sweep %.2f +- %.2f, lazy %.2f +- %.2f (seeds:", mean[0],
+                std::sqrt(var[0] / 4), mean[1], std::sqrt(var[1] / 4));
+    for (int s = 0; s < 4; ++s)
+        std::printf(" %.2f/%.2f", per_seed[0][s], per_seed[1][s]);
+    std::printf(")\n");
+    EXPECT_GT(error, 0);
+    EXPECT_LT(std::fabs(mean[1] - mean[0]), 3 * error);
+    RecordProperty("E_sweep", std::to_string(mean[0]));
+    RecordProperty("E_lazy", std::to_string(mean[1]));
+    RecordProperty("standard_error", std::to_string(error));
+}
+
+TEST(FreeFlight, CheckpointOfALazyRunRestoresBitIdentically) {
+    // Mid-run (free disks with pending wakes, contacts open), restored and continued.
+    auto p = paper(true);
+    p.system.n_particles = 1500;
+    p.system.channel_width = 60;
+    dem::Simulation a(p);
+    a.advance(3001);
+    ASSERT_GT(a.contacts().size(), 0u);
+    ASSERT_LT(a.active_count(), 1500);
+    auto b = dem::Simulation::from_checkpoint(p, a.checkpoint());
+    a.advance(2000);
+    b.advance(2000);
+    EXPECT_EQ(max_deviation(a, b), 0.0);
+    EXPECT_EQ(a.energetics().dissipated(), b.energetics().dissipated());
+    EXPECT_EQ(a.rebuilds(), b.rebuilds());
+    // A sweep configuration cannot read a lazy checkpoint (and says why).
+    auto sweep = p;
+    sweep.lazy_free_flight = false;
+    EXPECT_THROW(dem::Simulation::from_checkpoint(sweep, a.checkpoint()), std::invalid_argument);
+}
