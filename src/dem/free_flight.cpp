@@ -275,7 +275,8 @@ void Simulation::rebuild_lazy() {
         s_.x[i] = wrap(s_.x[i], box_.lx);
         if (box_.periodic_y) s_.y[i] = wrap(s_.y[i] + 0.5 * box_.ly, box_.ly) - 0.5 * box_.ly;
     }
-    if (static_cast<std::int64_t>(n) >= p_.neighbor.sort_min_particles && !nl_.start.empty())
+    if (static_cast<std::int64_t>(n) >= p_.neighbor.sort_min_particles && !nl_.start.empty() &&
+        rebuilds_ % p_.neighbor.sort_interval == 0)
         spatial_sort();
     x_build_ = s_.x;
     y_build_ = s_.y;

@@ -65,7 +65,8 @@ void NeighborList::build(const std::vector<double>& x, const std::vector<double>
             cell_start_[c + 1] += cell_start_[c];
         cell_items_.resize(static_cast<std::size_t>(n));
         {
-            std::vector<std::int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+            auto& fill = fill_;
+            fill.assign(cell_start_.begin(), cell_start_.end() - 1);
             for (std::int32_t i = 0; i < n; ++i)
                 cell_items_[fill[cell_of_[i]]++] = i;
         }
@@ -112,9 +113,18 @@ void NeighborList::build(const std::vector<double>& x, const std::vector<double>
     }
 
     // Carry the contact history of pairs present in both lists.
+    // (Into reused buffers: fresh ones of this size cost page faults at every rebuild.)
     const std::size_t m = new_j_.size();
-    std::vector<double> nst(m, 0.0), nct(m, 0.0), nfn(m, 0.0), nft(m, 0.0);
-    std::vector<std::uint8_t> ntouch(m, 0);
+    auto& nst = new_stretch_;
+    auto& nct = new_ct_;
+    auto& nfn = new_fn_;
+    auto& nft = new_ft_;
+    auto& ntouch = new_touching_;
+    nst.assign(m, 0.0);
+    nct.assign(m, 0.0);
+    nfn.assign(m, 0.0);
+    nft.assign(m, 0.0);
+    ntouch.assign(m, 0);
     if (start.size() == static_cast<std::size_t>(n) + 1) {
         for (std::int32_t i = 0; i < n; ++i) {
             std::int32_t a = start[i], ae = start[i + 1];

@@ -36,6 +36,9 @@ struct NeighborList {
     std::vector<std::int32_t> cell_start_, cell_items_, cell_of_;
     std::vector<std::int32_t> new_start_, new_j_;
     std::vector<double> new_sx_, new_sy_;
+    std::vector<double> new_stretch_, new_ct_, new_fn_, new_ft_;
+    std::vector<std::uint8_t> new_touching_;
+    std::vector<std::int32_t> fill_;
 };
 
 } // namespace gs::dem

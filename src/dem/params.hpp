@@ -41,6 +41,9 @@ struct NeighborParams {
     // that neighbours are close in memory (large N); smaller ones keep their order (and the
     // particle index is then the particle's identity).
     std::int64_t sort_min_particles = 20000;
+    // ... at every sort_interval-th rebuild: between rebuilds a disk moves at most skin/2, so
+    // the order decays slowly, and a sort of all arrays costs several rebuilds.
+    std::int64_t sort_interval = 16;
 };
 
 struct DemParams {

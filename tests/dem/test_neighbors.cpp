@@ -157,6 +157,7 @@ TEST(NeighborList, SpatialSortingChangesNoPhysics) {
     auto p = channel(0.3, 21);
     auto sorted = p;
     sorted.neighbor.sort_min_particles = 0;
+    sorted.neighbor.sort_interval = 1;
     sorted.neighbor.skin = 0.02; // many rebuilds (and sorts) within t = 0.05
     p.neighbor.skin = 0.02;
     dem::Simulation a(p), b(sorted);
