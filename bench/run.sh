@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Reproduces the DEM speed figures (issue 9) on this machine: ns per particle-step for the
-# paper's system in the dilute (t = 1) and clustered (t = 380 snapshot) states at 1 and 2
-# threads, the memory floor, the scaling with N, and the whole paper run's wall time.
+# paper's system in the dilute (t = 1) and clustered (t = 380 snapshot) states, at 1 and 2
+# threads, with the lazy free flight (the default engine) and the sweep (the reference
+# path); the memory floor; the scaling with N; a perf profile of the clustered state; and the
+# whole paper run's wall time for each engine.
 # Run on a quiet machine: two vCPUs here may be hyperthreads of one core.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,11 +14,23 @@ if [ ! -f "$snap" ]; then
   echo "bench: paper run for the clustered state (t = 380, 1 thread)" >&2
   "$bin" dem configs/paper.toml --out out/bench-paper --force -q --set run.threads=1
 fi
+echo "== Google Benchmark (medians of 3); arguments: threads/lazy (1 lazy, 0 sweep), scaling: N/threads/lazy"
 GRANSHEAR_LATE_SNAPSHOT=$snap build/release/bench/bench_dem --benchmark_repetitions=3 \
-  --benchmark_report_aggregates_only=true --benchmark_filter='(run|floor|scaling)' 2>/dev/null |
+  --benchmark_report_aggregates_only=true --benchmark_filter="${BENCH_FILTER:-(run|floor|scaling)}" 2>/dev/null |
   grep -E '_median|^Benchmark|^-' || true
-for t in 1 2; do
-  "$bin" dem configs/paper.toml --out "out/bench-paper-t$t" --force -q --set run.threads=$t \
-    --set fields.enabled=false
-  python3 -c "import json,sys; s=json.load(open('out/bench-paper-t$t/summary.json')); print('paper run t=380, threads=%d: %.1f s, %.2f ns per particle-step' % (s['threads'], s['wall_seconds'], s['ns_per_particle_step']))"
+if command -v perf >/dev/null && [ "${BENCH_PERF:-1}" = 1 ]; then
+  echo "== perf profile, clustered state, lazy, 1 thread (self time by function)"
+  GRANSHEAR_LATE_SNAPSHOT=$snap perf record -q -o out/bench-perf.data build/release/bench/bench_dem \
+    --benchmark_filter='run/clustered/1/1' --benchmark_min_time=3 >/dev/null 2>&1 &&
+    perf report -i out/bench-perf.data --no-children --percent-limit 1 --stdio 2>/dev/null |
+    grep -E '^ +[0-9]' | sed -E 's/\(.*//' | head -20 || echo "(perf unavailable here)"
+fi
+echo "== whole paper run (t = 380, fields sampled every 0.1)"
+for engine in lazy sweep; do
+  for t in 1 2; do
+    [ "$engine" = sweep ] && [ "$t" = 2 ] && continue # the sweep uses one thread below N = 20000
+    out="out/bench-paper-$engine-t$t"
+    "$bin" dem configs/paper.toml --out "$out" --force -q --set run.threads=$t --set run.free_flight=$engine
+    /usr/bin/python3 -c "import json; s=json.load(open('$out/summary.json')); print('paper run, %s, threads=%d (used %d): %.2f s, %.3f ns per particle-step' % ('$engine', s['threads'], s['threads_used'], s['wall_seconds'], s['ns_per_particle_step']))"
+  done
 done

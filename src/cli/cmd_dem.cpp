@@ -612,6 +612,12 @@ int run_dem(const DemOptions& o) {
     j["ns_per_particle_step"] = ps > 0 ? 1e9 * advance_seconds / ps : 0.0;
     j["threads"] = params.threads;
     j["threads_used"] = sim.threads_used(); // 1 below run.parallel_min_particles
+    j["free_flight"] = params.lazy_free_flight ? "lazy" : "sweep";
+    // Fraction of the particle-steps integrated step by step (lazy); the rest were free.
+    j["integrated_fraction"] =
+        params.lazy_free_flight && ps > 0
+            ? static_cast<double>(sim.integrated_particle_steps()) / ps
+            : 1.0;
     j["seed"] = params.seed;
     j["rebuilds"] = sim.rebuilds();
     j["final_energy"] = ke.total();

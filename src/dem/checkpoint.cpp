@@ -61,13 +61,7 @@ std::vector<std::uint8_t> Simulation::checkpoint() const {
     w.pod(max_overlap_);
     w.pod(max_overlap_particle_);
     // Lazy free flight (empty for the sweep); the full list is rebuilt from the half list.
-    w.vec(active_);
-    w.vec(anchor_x_);
-    w.vec(anchor_y_);
-    w.vec(hx_);
-    w.vec(hy_);
-    w.vec(anchor_step_);
-    w.vec(generation_);
+    w.vec(free_);
     w.pod(calendar_base_);
     w.pod(rebuild_due_);
     w.pod(integrated_particle_steps_);
@@ -127,13 +121,7 @@ Simulation Simulation::from_checkpoint(const DemParams& params,
     r.pod(sim.max_overlap_);
     r.pod(sim.max_overlap_particle_);
     const std::uint64_t lazy_n = params.lazy_free_flight ? n : 0;
-    r.vec(sim.active_, lazy_n);
-    r.vec(sim.anchor_x_, lazy_n);
-    r.vec(sim.anchor_y_, lazy_n);
-    r.vec(sim.hx_, lazy_n);
-    r.vec(sim.hy_, lazy_n);
-    r.vec(sim.anchor_step_, lazy_n);
-    r.vec(sim.generation_, lazy_n);
+    r.vec(sim.free_, lazy_n);
     r.pod(sim.calendar_base_);
     r.pod(sim.rebuild_due_);
     r.pod(sim.integrated_particle_steps_);
@@ -164,7 +152,9 @@ Simulation Simulation::from_checkpoint(const DemParams& params,
     if (params.lazy_free_flight) {
         sim.build_full_list();
         for (std::uint64_t i = 0; i < n; ++i)
-            if (sim.active_[i]) sim.active_list_.push_back(static_cast<std::int32_t>(i));
+            if (sim.free_[i].active) sim.active_list_.push_back(static_cast<std::int32_t>(i));
+        for (std::size_t q = 0; q < nl.pairs(); ++q)
+            if (nl.touching[q]) sim.touching_prev_.push_back(static_cast<std::int32_t>(q));
     }
     return sim;
 }

@@ -41,14 +41,16 @@ inline double wrap(double x, double l) {
 } // namespace
 
 double Simulation::free_x(std::int32_t i, std::int64_t step) const {
-    double x = anchor_x_[i] + static_cast<double>(step - anchor_step_[i]) * hx_[i];
+    const FreeState& f = free_[i];
+    const double x = f.x + static_cast<double>(step - f.step) * f.hx;
     // The image nearest to the build position: the frame in which active disks drift.
-    return x + box_.lx * std::nearbyint((x_build_[i] - x) / box_.lx);
+    return x + box_.lx * std::nearbyint((f.xb - x) / box_.lx);
 }
 
 double Simulation::free_y(std::int32_t i, std::int64_t step) const {
-    double y = anchor_y_[i] + static_cast<double>(step - anchor_step_[i]) * hy_[i];
-    if (box_.periodic_y) y += box_.ly * std::nearbyint((y_build_[i] - y) / box_.ly);
+    const FreeState& f = free_[i];
+    double y = f.y + static_cast<double>(step - f.step) * f.hy;
+    if (box_.periodic_y) y += box_.ly * std::nearbyint((f.yb - y) / box_.ly);
     return y;
 }
 
@@ -56,7 +58,7 @@ void Simulation::sync_positions() const {
     if (!p_.lazy_free_flight || synced_step_ == step_) return;
     const auto n = static_cast<std::int32_t>(s_.size());
     for (std::int32_t i = 0; i < n; ++i)
-        if (!active_[i]) {
+        if (!free_[i].active) {
             s_.x[i] = free_x(i, step_);
             s_.y[i] = free_y(i, step_);
         }
@@ -65,16 +67,14 @@ void Simulation::sync_positions() const {
 
 void Simulation::reset_lazy() {
     const std::size_t n = s_.size();
-    active_.assign(n, 1);
+    FreeState active{};
+    active.step = step_;
+    active.active = 1;
+    free_.assign(n, active);
     active_list_.resize(n);
     for (std::size_t i = 0; i < n; ++i)
         active_list_[i] = static_cast<std::int32_t>(i);
-    anchor_x_.assign(n, 0.0);
-    anchor_y_.assign(n, 0.0);
-    hx_.assign(n, 0.0);
-    hy_.assign(n, 0.0);
-    anchor_step_.assign(n, step_);
-    generation_.assign(n, 0);
+    touching_prev_.clear();
     calendar_.clear();
     calendar_base_ = step_;
     rebuild_due_ = step_ + kMaxInterval;
@@ -109,7 +109,8 @@ std::int64_t Simulation::predict_touch(std::int32_t i, std::int32_t j, std::int6
     double dx = xi - xj, dy = yi - yj;
     dx -= box_.lx * std::nearbyint(dx / box_.lx);
     if (box_.periodic_y) dy -= box_.ly * std::nearbyint(dy / box_.ly);
-    const double wx = hx_[i] - hx_[j], wy = hy_[i] - hy_[j]; // per-step change of d
+    const double wx = free_[i].hx - free_[j].hx,
+                 wy = free_[i].hy - free_[j].hy; // per-step change of d
     const double sigma = p_.system.diameter * (1.0 + kInflate);
     const double c = dx * dx + dy * dy - sigma * sigma;
     if (c <= 0) return step;
@@ -140,7 +141,7 @@ void Simulation::merge_woken(std::size_t first) {
 }
 
 void Simulation::wake(std::int32_t i, std::int64_t step) {
-    if (active_[i]) return;
+    if (free_[i].active) return;
     s_.x[i] = free_x(i, step);
     s_.y[i] = free_y(i, step);
     // Free flight left a_n = a_{n-1} = 0 and v_{n-1} = v_n: the AB2 history of a free disk.
@@ -148,7 +149,7 @@ void Simulation::wake(std::int32_t i, std::int64_t step) {
     s_.vy_prev[i] = s_.vy[i];
     s_.ax_prev[i] = s_.ay_prev[i] = s_.alpha_prev[i] = 0.0;
     s_.ax[i] = s_.ay[i] = s_.alpha[i] = 0.0;
-    active_[i] = 1;
+    free_[i].active = 1;
     // Kept active for the next three steps at least (as if it had felt a force now): a
     // predicted touch is up to kWakeMargin steps ahead.
     last_forced_step_[i] = step;
@@ -182,11 +183,11 @@ void Simulation::integrate_active() {
             }
             pending.clear();
             if (ok) {
-                hx_[i] = hx;
-                hy_[i] = hy;
+                free_[i].hx = hx;
+                free_[i].hy = hy;
                 for (std::int32_t q = full_start_[i]; q < full_start_[i + 1] && ok; ++q) {
                     const std::int32_t j = full_j_[q];
-                    if (active_[j]) continue; // checked at every step while j is active
+                    if (free_[j].active) continue; // checked at every step while j is active
                     const std::int64_t touch =
                         predict_touch(i, j, n, s.x[i], s.y[i], free_x(j, n), free_y(j, n));
                     if (touch < 0) continue;
@@ -198,11 +199,11 @@ void Simulation::integrate_active() {
                 }
             }
             if (ok) {
-                active_[i] = 0;
-                ++generation_[i];
-                anchor_x_[i] = s.x[i];
-                anchor_y_[i] = s.y[i];
-                anchor_step_[i] = n;
+                free_[i].active = 0;
+                ++free_[i].generation;
+                free_[i].x = s.x[i];
+                free_[i].y = s.y[i];
+                free_[i].step = n;
                 // Latest step at which this disk is still within skin/2 of its build position.
                 double dx = s.x[i] - x_build_[i], dy = s.y[i] - y_build_[i];
                 if (dx > half_lx)
@@ -223,7 +224,8 @@ void Simulation::integrate_active() {
                         rebuild_due_ = n + static_cast<std::int64_t>(k);
                 }
                 for (const auto& pw : pending)
-                    schedule({i, pw.first, generation_[i], generation_[pw.first]}, pw.second);
+                    schedule({i, pw.first, free_[i].generation, free_[pw.first].generation},
+                             pw.second);
                 continue;
             }
         }
@@ -268,7 +270,7 @@ void Simulation::integrate_active() {
 void Simulation::rebuild_lazy() {
     const auto n = static_cast<std::int32_t>(s_.size());
     for (std::int32_t i = 0; i < n; ++i) {
-        if (!active_[i]) {
+        if (!free_[i].active) {
             s_.x[i] = free_x(i, step_);
             s_.y[i] = free_y(i, step_);
         }
@@ -280,7 +282,14 @@ void Simulation::rebuild_lazy() {
         spatial_sort();
     x_build_ = s_.x;
     y_build_ = s_.y;
+    for (std::int32_t i = 0; i < n; ++i) {
+        free_[i].xb = x_build_[i];
+        free_[i].yb = y_build_[i];
+    }
     nl_.build(s_.x, s_.y, box_, cutoff_);
+    touching_prev_.clear();
+    for (std::size_t q = 0; q < nl_.pairs(); ++q)
+        if (nl_.touching[q]) touching_prev_.push_back(static_cast<std::int32_t>(q));
     near_wall_.clear();
     if (p_.wall.enabled) {
         const double reach = 0.5 * (p_.system.diameter + p_.wall.disk_diameter) + p_.neighbor.skin;
@@ -290,13 +299,13 @@ void Simulation::rebuild_lazy() {
     build_full_list();
     active_list_.clear();
     for (std::int32_t i = 0; i < n; ++i)
-        if (active_[i]) active_list_.push_back(i);
+        if (free_[i].active) active_list_.push_back(i);
     // The next rebuild: before any free disk can have moved skin/2.
     rebuild_due_ = step_ + kMaxInterval;
     const double half_skin = std::sqrt(half_skin2_) * (1.0 - 1e-9);
     for (std::int32_t i = 0; i < n; ++i)
-        if (!active_[i]) {
-            const double speed = std::sqrt(hx_[i] * hx_[i] + hy_[i] * hy_[i]);
+        if (!free_[i].active) {
+            const double speed = std::sqrt(free_[i].hx * free_[i].hx + free_[i].hy * free_[i].hy);
             if (speed > 0) {
                 const double k = std::floor(half_skin / speed);
                 if (k < static_cast<double>(rebuild_due_ - step_))
@@ -310,14 +319,15 @@ void Simulation::rebuild_lazy() {
     calendar_base_ = step_;
     // Every pair of free disks: when may it touch?
     for (std::int32_t i = 0; i < n; ++i) {
-        if (active_[i]) continue;
+        if (free_[i].active) continue;
         for (std::int32_t q = nl_.start[i]; q < nl_.start[i + 1]; ++q) {
             const std::int32_t k = nl_.j[q];
-            if (active_[k]) continue;
+            if (free_[k].active) continue;
             const std::int64_t touch =
                 predict_touch(i, k, step_, s_.x[i], s_.y[i], s_.x[k], s_.y[k]);
             if (touch < 0) continue;
-            schedule({i, k, generation_[i], generation_[k]}, std::max(step_, touch - kWakeMargin));
+            schedule({i, k, free_[i].generation, free_[k].generation},
+                     std::max(step_, touch - kWakeMargin));
         }
     }
     synced_step_ = step_;
@@ -333,8 +343,8 @@ void Simulation::advance_lazy() {
         auto& bucket = calendar_[static_cast<std::size_t>(slot)];
         const std::size_t before = active_list_.size();
         for (const Wake& w : bucket)
-            if (!active_[w.i] && !active_[w.j] && generation_[w.i] == w.gi &&
-                generation_[w.j] == w.gj) {
+            if (!free_[w.i].active && !free_[w.j].active && free_[w.i].generation == w.gi &&
+                free_[w.j].generation == w.gj) {
                 wake(w.i, step_);
                 wake(w.j, step_);
             }
@@ -366,7 +376,7 @@ void Simulation::pair_forces_active() {
         const double xa = s_.x[a], ya = s_.y[a];
         for (std::int32_t f = full_start_[a]; f < full_start_[a + 1]; ++f) {
             const std::int32_t b = full_j_[f];
-            const bool b_active = active_[b] != 0;
+            const bool b_active = free_[b].active != 0;
             if (b_active && b < a) continue; // evaluated from b
             const double xb = b_active ? s_.x[b] : free_x(b, step);
             const double yb = b_active ? s_.y[b] : free_y(b, step);
@@ -386,13 +396,7 @@ void Simulation::pair_forces_active() {
             }
             const std::int32_t q = full_q_[f];
             const double r2 = dx * dx + dy * dy;
-            if (r2 >= d2) {
-                if (touching[q]) {
-                    touching[q] = 0;
-                    stretch[q] = 0;
-                }
-                continue;
-            }
+            if (r2 >= d2) continue; // (a pair that stopped touching is reset below)
             if (!b_active) woken_.push_back(b);
             const double r = std::sqrt(r2);
             const double nx = dx / r, ny = dy / r;
@@ -435,6 +439,19 @@ void Simulation::pair_forces_active() {
     // Forces applied in pair-slot order: the sweep's order.
     std::sort(rec.begin(), rec.end(),
               [](const auto& u, const auto& v) { return u.first < v.first; });
+    // Pairs that touched at the last pass and do not now have separated: their history is
+    // reset, as the sweep does (without reading a flag for every listed pair).
+    std::size_t r = 0;
+    for (const std::int32_t q : touching_prev_) {
+        while (r < rec.size() && rec[r].first < q)
+            ++r;
+        if (r < rec.size() && rec[r].first == q) continue;
+        touching[q] = 0;
+        stretch[q] = 0;
+    }
+    touching_prev_.clear();
+    for (const auto& qr : rec)
+        touching_prev_.push_back(qr.first);
     const double inv_m = 1.0 / p_.system.mass, inv_i = 1.0 / p_.system.inertia;
     double* ax = s_.ax.data();
     double* ay = s_.ay.data();

@@ -262,11 +262,7 @@ void Simulation::spatial_sort() {
     permute(last_forced_step_);
     permute(id_);
     if (p_.lazy_free_flight) {
-        for (auto* v : {&anchor_x_, &anchor_y_, &hx_, &hy_})
-            permute(*v);
-        permute(anchor_step_);
-        permute(generation_);
-        permute(active_);
+        permute(free_);
     }
     // Wall contact keys carry the particle index.
     const std::int64_t nw = n_wall_disks_;
@@ -566,7 +562,7 @@ void Simulation::wall_forces() {
     double pdn = 0, pdt = 0, pwt = 0, spring_n = 0, spring_t = 0;
     const std::size_t active_before = active_list_.size();
     for (const std::int32_t i : near_wall_) {
-        if (p_.lazy_free_flight && !active_[i]) {
+        if (p_.lazy_free_flight && !free_[i].active) {
             // A free disk within reach of a row starts being integrated now.
             const double yf = free_y(i, step_);
             const double d0 = yf - walls_[0].y_line, d1 = yf - walls_[1].y_line;

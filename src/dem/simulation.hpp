@@ -159,8 +159,8 @@ class Simulation {
     void place_random();
     void spatial_sort();
 
-    // Lazy free flight (free_flight.cpp).  A free disk i moves on x = anchor_x_[i] +
-    // (n - anchor_step_[i]) hx_[i]; only the active ones are integrated.
+    // Lazy free flight (free_flight.cpp).  A free disk i moves on x = free_[i].x +
+    // (n - free_[i].step) free_[i].hx; only the active ones are integrated.
     struct Wake {
         std::int32_t i, j;    // the pair predicted to touch
         std::uint32_t gi, gj; // their generations when predicted (stale when changed)
@@ -210,12 +210,20 @@ class Simulation {
     std::int32_t max_overlap_particle_ = -1;
 
     // Lazy free flight state.
-    std::vector<std::uint8_t> active_;      // 1: integrated step by step
     std::vector<std::int32_t> active_list_; // the active disks, ascending
     std::vector<std::int32_t> woken_;       // woken during the current force pass
-    std::vector<double> anchor_x_, anchor_y_, hx_, hy_;
-    std::vector<std::int64_t> anchor_step_;
-    std::vector<std::uint32_t> generation_;
+    // What a pair check needs of a free disk, in one cache line.
+    struct alignas(64) FreeState {
+        double x, y;   // anchor: position at step `step`
+        double hx, hy; // displacement per step
+        double xb, yb; // build position (the frame of the drifting coordinates)
+        std::int64_t step;
+        std::uint32_t generation; // bumped when the disk becomes free
+        std::uint8_t active;      // 1: integrated step by step
+        std::uint8_t pad[3];      // explicit: checkpoints hold no indeterminate bytes
+    };
+    std::vector<FreeState> free_;
+    std::vector<std::int32_t> touching_prev_; // half-list slots touching at the last pass
     std::vector<std::int32_t> full_start_, full_j_, full_q_; // both directions, half-list slot
     std::vector<std::vector<Wake>> calendar_; // bucket k: wakes due at step calendar_base_ + k
     std::int64_t calendar_base_ = 0;
