@@ -58,6 +58,8 @@ void run(benchmark::State& st, const std::string& state) {
         st.SkipWithError(e.what());
         return;
     }
+    // A fixed stretch of the run, so every configuration measures the same physical state:
+    // 8 chunks of 500 steps, t -> t + 1.6 (the dilute state: t = 1 to 2.6).
     const std::int64_t chunk = 500;
     for (auto _ : st)
         sim->advance(chunk);
@@ -117,9 +119,19 @@ void scaling(benchmark::State& st) {
     p.system.channel_width = 180.0 * std::sqrt(static_cast<double>(n) / 5000.0);
     dem::Simulation sim(p);
     sim.advance(500);
+    // The same stretch of the run for every N (t = 0.2 to 0.6: 10 chunks of 100 steps), so
+    // that the states compared are the same; repetitions give the spread.
     const std::int64_t chunk = 100;
+    const auto rebuilds0 = sim.rebuilds();
+    const auto integrated0 = sim.integrated_particle_steps();
     for (auto _ : st)
         sim.advance(chunk);
+    const double steps = static_cast<double>(st.iterations()) * chunk;
+    st.counters["steps_per_rebuild"] =
+        steps / static_cast<double>(std::max<std::int64_t>(1, sim.rebuilds() - rebuilds0));
+    st.counters["active_fraction"] =
+        static_cast<double>(sim.integrated_particle_steps() - integrated0) /
+        (steps * static_cast<double>(n));
     const double ps = static_cast<double>(st.iterations()) * chunk * static_cast<double>(n);
     st.counters["ns_per_particle_step"] =
         benchmark::Counter(ps * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
@@ -130,10 +142,12 @@ void scaling(benchmark::State& st) {
 
 BENCHMARK_CAPTURE(run, dilute, std::string("dilute"))
     ->ArgsProduct({{1, 2}, {1, 0}})
+    ->Iterations(8)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK_CAPTURE(run, clustered, std::string("clustered"))
     ->ArgsProduct({{1, 2}, {1, 0}})
+    ->Iterations(8)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(floor_pass)->Unit(benchmark::kMicrosecond);
@@ -141,5 +155,5 @@ BENCHMARK(scaling)
     ->ArgsProduct({{5000, 50000, 200000, 1000000}, {1, 2}, {1, 0}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
-    ->MinTime(2.0);
+    ->Iterations(10);
 BENCHMARK_MAIN();

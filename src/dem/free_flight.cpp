@@ -34,6 +34,9 @@ constexpr std::int64_t kWakeMargin = 2;
 // make it miss a touch.
 constexpr double kInflate = 1e-6;
 
+// Active disks ahead whose state is prefetched.
+constexpr std::size_t kPrefetch = 8;
+
 inline double wrap(double x, double l) {
     x = std::fmod(x, l);
     return x < 0 ? x + l : x;
@@ -156,6 +159,14 @@ void Simulation::wake(std::int32_t i, std::int64_t step) {
     active_list_.push_back(i);
 }
 
+void Simulation::prefetch_state(std::int32_t i) const {
+    for (const std::vector<double>* v : std::initializer_list<const std::vector<double>*>{
+             &s_.x, &s_.y, &s_.vx, &s_.vy, &s_.omega, &s_.vx_prev, &s_.vy_prev, &s_.ax_prev,
+             &s_.ay_prev, &s_.alpha_prev, &s_.ax, &s_.ay, &s_.alpha, &x_build_, &y_build_})
+        __builtin_prefetch(v->data() + i);
+    __builtin_prefetch(&last_forced_step_[i]);
+}
+
 void Simulation::integrate_active() {
     const double dt = p_.dt;
     const double c1 = 1.5 * dt, c0 = 0.5 * dt;
@@ -170,7 +181,12 @@ void Simulation::integrate_active() {
     bool exceeded = false;
     std::size_t kept = 0;
     auto& pending = pending_wakes_;
-    for (const std::int32_t i : active_list_) {
+    const std::size_t n_active = active_list_.size();
+    for (std::size_t slot = 0; slot < n_active; ++slot) {
+        const std::int32_t i = active_list_[slot];
+        // The active disks are scattered over the arrays (for large N in memory, not in
+        // cache): fetch a later one's state while this one is integrated.
+        if (slot + kPrefetch < n_active) prefetch_state(active_list_[slot + kPrefetch]);
         if (forced[i] < quiet_before) {
             // Try free flight from x_n.
             const double hx = c1 * s.vx[i] - c0 * s.vx[i];
@@ -277,7 +293,8 @@ void Simulation::rebuild_lazy() {
         s_.x[i] = wrap(s_.x[i], box_.lx);
         if (box_.periodic_y) s_.y[i] = wrap(s_.y[i] + 0.5 * box_.ly, box_.ly) - 0.5 * box_.ly;
     }
-    if (static_cast<std::int64_t>(n) >= p_.neighbor.sort_min_particles && !nl_.start.empty() &&
+    // Sorted at the first build too: random insertion leaves neighbours far apart in memory.
+    if (static_cast<std::int64_t>(n) >= p_.neighbor.sort_min_particles &&
         rebuilds_ % p_.neighbor.sort_interval == 0)
         spatial_sort();
     x_build_ = s_.x;
@@ -372,7 +389,16 @@ void Simulation::pair_forces_active() {
     auto& rec = lazy_records_;
     rec.clear();
     woken_.clear();
-    for (const std::int32_t a : active_list_) {
+    const std::size_t n_active = active_list_.size();
+    for (std::size_t slot = 0; slot < n_active; ++slot) {
+        const std::int32_t a = active_list_[slot];
+        if (slot + kPrefetch < n_active) {
+            const std::int32_t later = active_list_[slot + kPrefetch];
+            __builtin_prefetch(&s_.x[later]);
+            __builtin_prefetch(&s_.y[later]);
+            __builtin_prefetch(&full_start_[later]);
+            __builtin_prefetch(&full_j_[full_start_[active_list_[slot + kPrefetch / 2]]]);
+        }
         const double xa = s_.x[a], ya = s_.y[a];
         for (std::int32_t f = full_start_[a]; f < full_start_[a + 1]; ++f) {
             const std::int32_t b = full_j_[f];

@@ -166,14 +166,15 @@ void Simulation::reset_history() {
             id_[i] = static_cast<std::int64_t>(i);
     }
     wall_contacts_.clear();
+    // Every particle takes the full AB2 path for the first steps (set before the build,
+    // which may reorder the particles).
+    last_forced_step_.assign(s_.size(), step_);
     if (p_.lazy_free_flight) reset_lazy();
     rebuild();
     first_step_ = true;
     std::fill(s_.ax.begin(), s_.ax.end(), 0.0);
     std::fill(s_.ay.begin(), s_.ay.end(), 0.0);
     std::fill(s_.alpha.begin(), s_.alpha.end(), 0.0);
-    // Every particle takes the full AB2 path for the first steps.
-    last_forced_step_.assign(s_.size(), step_);
     compute_forces();
     const std::size_t n = s_.size();
     for (std::size_t i = 0; i < n; ++i) {
@@ -223,33 +224,35 @@ void Simulation::spatial_sort() {
         std::int32_t a, b;
         double stretch, ct_prev, fn, ft;
     };
-    std::vector<Carried> carried;
-    for (std::int32_t i = 0; i < n; ++i)
-        for (std::int32_t q = nl_.start[i]; q < nl_.start[i + 1]; ++q)
-            if (nl_.touching[q]) {
-                std::int32_t a = inv[i], b = inv[nl_.j[q]];
-                if (a > b) std::swap(a, b);
-                carried.push_back({a, b, nl_.stretch[q], nl_.ct_prev[q], nl_.fn[q], nl_.ft[q]});
-            }
-    std::sort(carried.begin(), carried.end(), [](const Carried& u, const Carried& v) {
-        return u.a != v.a ? u.a < v.a : u.b < v.b;
-    });
-    NeighborList kept;
-    kept.start.assign(static_cast<std::size_t>(n) + 1, 0);
-    for (const auto& c : carried) {
-        ++kept.start[c.a + 1];
-        kept.j.push_back(c.b);
-        kept.shift_x.push_back(0);
-        kept.shift_y.push_back(0);
-        kept.stretch.push_back(c.stretch);
-        kept.ct_prev.push_back(c.ct_prev);
-        kept.touching.push_back(1);
-        kept.fn.push_back(c.fn);
-        kept.ft.push_back(c.ft);
+    if (!nl_.start.empty()) { // (empty at the first build: no history yet)
+        std::vector<Carried> carried;
+        for (std::int32_t i = 0; i < n; ++i)
+            for (std::int32_t q = nl_.start[i]; q < nl_.start[i + 1]; ++q)
+                if (nl_.touching[q]) {
+                    std::int32_t a = inv[i], b = inv[nl_.j[q]];
+                    if (a > b) std::swap(a, b);
+                    carried.push_back({a, b, nl_.stretch[q], nl_.ct_prev[q], nl_.fn[q], nl_.ft[q]});
+                }
+        std::sort(carried.begin(), carried.end(), [](const Carried& u, const Carried& v) {
+            return u.a != v.a ? u.a < v.a : u.b < v.b;
+        });
+        NeighborList kept;
+        kept.start.assign(static_cast<std::size_t>(n) + 1, 0);
+        for (const auto& c : carried) {
+            ++kept.start[c.a + 1];
+            kept.j.push_back(c.b);
+            kept.shift_x.push_back(0);
+            kept.shift_y.push_back(0);
+            kept.stretch.push_back(c.stretch);
+            kept.ct_prev.push_back(c.ct_prev);
+            kept.touching.push_back(1);
+            kept.fn.push_back(c.fn);
+            kept.ft.push_back(c.ft);
+        }
+        for (std::int32_t i = 0; i < n; ++i)
+            kept.start[i + 1] += kept.start[i];
+        nl_ = std::move(kept);
     }
-    for (std::int32_t i = 0; i < n; ++i)
-        kept.start[i + 1] += kept.start[i];
-    nl_ = std::move(kept);
     auto permute = [&](auto& v) {
         auto tmp = v;
         for (std::int32_t k = 0; k < n; ++k)
@@ -284,7 +287,8 @@ void Simulation::rebuild() {
         s_.x[i] = wrap(s_.x[i], box_.lx);
         if (box_.periodic_y) s_.y[i] = wrap(s_.y[i] + 0.5 * box_.ly, box_.ly) - 0.5 * box_.ly;
     }
-    if (static_cast<std::int64_t>(n) >= p_.neighbor.sort_min_particles && !nl_.start.empty() &&
+    // Sorted at the first build too: random insertion leaves neighbours far apart in memory.
+    if (static_cast<std::int64_t>(n) >= p_.neighbor.sort_min_particles &&
         rebuilds_ % p_.neighbor.sort_interval == 0)
         spatial_sort();
     x_build_ = s_.x;

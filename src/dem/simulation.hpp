@@ -172,6 +172,7 @@ class Simulation {
     void build_full_list();
     void wake(std::int32_t i, std::int64_t step);
     void merge_woken(std::size_t first);
+    void prefetch_state(std::int32_t i) const;
     // Step at which the free disks i and j (positions at `step`) may first touch, or -1.
     std::int64_t predict_touch(std::int32_t i, std::int32_t j, std::int64_t step, double xi,
                                double yi, double xj, double yj) const;
