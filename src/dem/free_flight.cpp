@@ -20,6 +20,8 @@
 // (1e-16 relative), which tests/dem/test_free_flight.cpp bounds.
 #include "dem/simulation.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -175,77 +177,28 @@ void Simulation::integrate_active() {
     const double half_skin2 = half_skin2_, half_skin = std::sqrt(half_skin2_);
     const double lx = box_.lx, half_lx = 0.5 * lx;
     const double ly = box_.ly, half_ly = 0.5 * ly;
+    const bool periodic_y = box_.periodic_y;
     const double reach = 0.5 * (p_.system.diameter + p_.wall.disk_diameter);
     Particles& s = s_;
     std::int64_t* forced = last_forced_step_.data();
-    bool exceeded = false;
-    std::size_t kept = 0;
-    auto& pending = pending_wakes_;
-    const std::size_t n_active = active_list_.size();
-    for (std::size_t slot = 0; slot < n_active; ++slot) {
-        const std::int32_t i = active_list_[slot];
-        // The active disks are scattered over the arrays (for large N in memory, not in
-        // cache): fetch a later one's state while this one is integrated.
-        if (slot + kPrefetch < n_active) prefetch_state(active_list_[slot + kPrefetch]);
-        if (forced[i] < quiet_before) {
-            // Try free flight from x_n.
-            const double hx = c1 * s.vx[i] - c0 * s.vx[i];
-            const double hy = c1 * s.vy[i] - c0 * s.vy[i];
-            bool ok = true;
-            if (p_.wall.enabled) {
-                const double margin = reach + 2.0 * std::fabs(hy) + 1e-9;
-                ok = std::fabs(s.y[i] - walls_[0].y_line) >= margin &&
-                     std::fabs(s.y[i] - walls_[1].y_line) >= margin;
-            }
-            pending.clear();
-            if (ok) {
-                free_[i].hx = hx;
-                free_[i].hy = hy;
-                for (std::int32_t q = full_start_[i]; q < full_start_[i + 1] && ok; ++q) {
-                    const std::int32_t j = full_j_[q];
-                    if (free_[j].active) continue; // checked at every step while j is active
-                    const std::int64_t touch =
-                        predict_touch(i, j, n, s.x[i], s.y[i], free_x(j, n), free_y(j, n));
-                    if (touch < 0) continue;
-                    const std::int64_t at = touch - kWakeMargin;
-                    if (at <= n + 1)
-                        ok = false;
-                    else
-                        pending.emplace_back(j, at);
-                }
-            }
-            if (ok) {
-                free_[i].active = 0;
-                ++free_[i].generation;
-                free_[i].x = s.x[i];
-                free_[i].y = s.y[i];
-                free_[i].step = n;
-                // Latest step at which this disk is still within skin/2 of its build position.
-                double dx = s.x[i] - x_build_[i], dy = s.y[i] - y_build_[i];
-                if (dx > half_lx)
-                    dx -= lx;
-                else if (dx < -half_lx)
-                    dx += lx;
-                if (box_.periodic_y) {
-                    if (dy > half_ly)
-                        dy -= ly;
-                    else if (dy < -half_ly)
-                        dy += ly;
-                }
-                const double speed = std::sqrt(hx * hx + hy * hy);
-                if (speed > 0) {
-                    const double room = half_skin * (1.0 - 1e-9) - std::sqrt(dx * dx + dy * dy);
-                    const double k = room > 0 ? std::floor(room / speed) : 0.0;
-                    if (k < static_cast<double>(rebuild_due_ - n))
-                        rebuild_due_ = n + static_cast<std::int64_t>(k);
-                }
-                for (const auto& pw : pending)
-                    schedule({i, pw.first, free_[i].generation, free_[pw.first].generation},
-                             pw.second);
-                continue;
-            }
+    // Separation from the build position (minimum image in the periodic directions).
+    auto moved = [&](std::int32_t i, double& dx, double& dy) {
+        dx = s.x[i] - x_build_[i];
+        dy = s.y[i] - y_build_[i];
+        if (dx > half_lx)
+            dx -= lx;
+        else if (dx < -half_lx)
+            dx += lx;
+        if (periodic_y) {
+            if (dy > half_ly)
+                dy -= ly;
+            else if (dy < -half_ly)
+                dy += ly;
         }
-        // Adams-Bashforth 2, exactly as the sweep's full path (simulation.cpp).
+    };
+    // Adams-Bashforth 2, exactly as the sweep's full path (simulation.cpp); true when the
+    // disk has now moved more than skin/2 since the build.
+    auto update = [&](std::int32_t i) {
         s.x[i] += c1 * s.vx[i] - c0 * s.vx_prev[i];
         s.y[i] += c1 * s.vy[i] - c0 * s.vy_prev[i];
         s.vx_prev[i] = s.vx[i];
@@ -257,18 +210,90 @@ void Simulation::integrate_active() {
         s.ay_prev[i] = s.ay[i];
         s.alpha_prev[i] = s.alpha[i];
         s.ax[i] = s.ay[i] = s.alpha[i] = 0.0;
-        double dx = s.x[i] - x_build_[i], dy = s.y[i] - y_build_[i];
-        if (dx > half_lx)
-            dx -= lx;
-        else if (dx < -half_lx)
-            dx += lx;
-        if (box_.periodic_y) {
-            if (dy > half_ly)
-                dy -= ly;
-            else if (dy < -half_ly)
-                dy += ly;
+        double dx, dy;
+        moved(i, dx, dy);
+        return dx * dx + dy * dy > half_skin2;
+    };
+    // Free flight from x_n for a disk quiet for three force passes, unless it is within
+    // reach of a wall row or a predicted touch with a free disk is imminent.
+    auto& pending = pending_wakes_;
+    auto try_free = [&](std::int32_t i) {
+        const double hx = c1 * s.vx[i] - c0 * s.vx[i];
+        const double hy = c1 * s.vy[i] - c0 * s.vy[i];
+        if (p_.wall.enabled) {
+            const double margin = reach + 2.0 * std::fabs(hy) + 1e-9;
+            if (std::fabs(s.y[i] - walls_[0].y_line) < margin ||
+                std::fabs(s.y[i] - walls_[1].y_line) < margin)
+                return false;
         }
-        exceeded = exceeded || dx * dx + dy * dy > half_skin2;
+        pending.clear();
+        free_[i].hx = hx;
+        free_[i].hy = hy;
+        for (std::int32_t q = full_start_[i]; q < full_start_[i + 1]; ++q) {
+            const std::int32_t j = full_j_[q];
+            if (free_[j].active) continue; // checked at every step while j is active
+            const std::int64_t touch =
+                predict_touch(i, j, n, s.x[i], s.y[i], free_x(j, n), free_y(j, n));
+            if (touch < 0) continue;
+            const std::int64_t at = touch - kWakeMargin;
+            if (at <= n + 1) return false;
+            pending.emplace_back(j, at);
+        }
+        free_[i].active = 0;
+        ++free_[i].generation;
+        free_[i].x = s.x[i];
+        free_[i].y = s.y[i];
+        free_[i].step = n;
+        // Latest step at which this disk is still within skin/2 of its build position.
+        double dx, dy;
+        moved(i, dx, dy);
+        const double speed = std::sqrt(hx * hx + hy * hy);
+        if (speed > 0) {
+            const double room = half_skin * (1.0 - 1e-9) - std::sqrt(dx * dx + dy * dy);
+            const double k = room > 0 ? std::floor(room / speed) : 0.0;
+            if (k < static_cast<double>(rebuild_due_ - n))
+                rebuild_due_ = n + static_cast<std::int64_t>(k);
+        }
+        for (const auto& pw : pending)
+            schedule({i, pw.first, free_[i].generation, free_[pw.first].generation}, pw.second);
+        return true;
+    };
+
+    // Phase 1 (parallel): the AB2 update of every active disk that stays active; the quiet
+    // ones are marked.  Phase 2 (serial, in list order): the quiet ones go free or are
+    // updated.  A disk going free reads only free disks, so the result is that of one pass
+    // in list order, for any number of threads.
+    const auto n_active = static_cast<std::int64_t>(active_list_.size());
+    auto& status = active_status_; // 0: updated, 1: quiet, 2: gone free
+    status.assign(static_cast<std::size_t>(n_active), 0);
+    bool exceeded = false;
+    auto phase1 = [&](std::int64_t slot) {
+        const std::int32_t i = active_list_[slot];
+        // The active disks are scattered over the arrays (for large N in memory, not in
+        // cache): fetch a later one's state while this one is integrated.
+        if (slot + static_cast<std::int64_t>(kPrefetch) < n_active)
+            prefetch_state(active_list_[slot + kPrefetch]);
+        if (forced[i] < quiet_before) {
+            status[slot] = 1;
+            return false;
+        }
+        return update(i);
+    };
+    if (threads_used_ > 1) {
+#pragma omp parallel for schedule(static) reduction(|| : exceeded) num_threads(threads_used_)
+        for (std::int64_t slot = 0; slot < n_active; ++slot)
+            exceeded = phase1(slot) || exceeded;
+    } else { // (no OpenMP region: entering one costs microseconds, a step here a few)
+        for (std::int64_t slot = 0; slot < n_active; ++slot)
+            exceeded = phase1(slot) || exceeded;
+    }
+    std::size_t kept = 0;
+    for (std::int64_t slot = 0; slot < n_active; ++slot) {
+        const std::int32_t i = active_list_[slot];
+        if (status[slot] == 1) {
+            if (try_free(i)) continue;
+            exceeded = update(i) || exceeded;
+        }
         active_list_[kept++] = i;
     }
     active_list_.resize(kept);
@@ -386,76 +411,108 @@ void Simulation::pair_forces_active() {
     const double* vx = s_.vx.data();
     const double* vy = s_.vy.data();
     const double* om = s_.omega.data();
+    // Phase 1 (parallel over the active disks): distance checks and the contact law.  Each
+    // pair is evaluated by one disk only (the active one, or the lower index of two active
+    // ones), so its history is written by one thread; forces go to per-thread records.
+    const int nthreads = threads_used_;
+    if (static_cast<int>(lazy_records_t_.size()) != nthreads) {
+        lazy_records_t_.assign(static_cast<std::size_t>(nthreads), {});
+        woken_t_.assign(static_cast<std::size_t>(nthreads), {});
+    }
+    const auto n_active = static_cast<std::int64_t>(active_list_.size());
+    for (int t = 0; t < nthreads; ++t) {
+        lazy_records_t_[static_cast<std::size_t>(t)].clear();
+        woken_t_[static_cast<std::size_t>(t)].clear();
+    }
+    auto contact_pass = [&](int t, std::int64_t first, std::int64_t last) {
+        auto& rec = lazy_records_t_[static_cast<std::size_t>(t)];
+        auto& woken = woken_t_[static_cast<std::size_t>(t)];
+        for (std::int64_t slot = first; slot < last; ++slot) {
+            const std::int32_t a = active_list_[slot];
+            if (slot + static_cast<std::int64_t>(kPrefetch) < n_active) {
+                const std::int32_t later = active_list_[slot + kPrefetch];
+                __builtin_prefetch(&s_.x[later]);
+                __builtin_prefetch(&s_.y[later]);
+                __builtin_prefetch(&full_start_[later]);
+                __builtin_prefetch(&full_j_[full_start_[active_list_[slot + kPrefetch / 2]]]);
+            }
+            const double xa = s_.x[a], ya = s_.y[a];
+            for (std::int32_t f = full_start_[a]; f < full_start_[a + 1]; ++f) {
+                const std::int32_t b = full_j_[f];
+                const bool b_active = free_[b].active != 0;
+                if (b_active && b < a) continue; // evaluated from b
+                const double xb = b_active ? s_.x[b] : free_x(b, step);
+                const double yb = b_active ? s_.y[b] : free_y(b, step);
+                // The sweep's orientation: i < k, separation x_i - x_k (simulation.cpp).
+                const std::int32_t i = std::min(a, b), k = std::max(a, b);
+                double dx = i == a ? xa - xb : xb - xa;
+                double dy = i == a ? ya - yb : yb - ya;
+                if (dx > half_lx)
+                    dx += -lx;
+                else if (dx < -half_lx)
+                    dx += lx;
+                if (periodic_y) {
+                    if (dy > half_ly)
+                        dy += -ly;
+                    else if (dy < -half_ly)
+                        dy += ly;
+                }
+                const std::int32_t q = full_q_[f];
+                const double r2 = dx * dx + dy * dy;
+                if (r2 >= d2) continue; // (a pair that stopped touching is reset below)
+                if (!b_active) woken.push_back(b);
+                const double r = std::sqrt(r2);
+                const double nx = dx / r, ny = dy / r;
+                const double tx = -ny, ty = nx;
+                const double overlap = d - r;
+                const double arm = 0.5 * r; // docs/dem.md: centre to contact point
+                const double dvx = vx[i] - vx[k], dvy = vy[i] - vy[k];
+                const double v_n = dvx * nx + dvy * ny;
+                const double c_t = dvx * tx + dvy * ty - arm * (om[i] + om[k]);
+                if (!touching[q]) {
+                    touching[q] = 1;
+                    stretch[q] = initial_tangential_stretch(overlap, v_n, c_t, dt);
+                    ctp[q] = c_t;
+                }
+                const ContactOutcome o = linear_spring_dashpot(cp, overlap, v_n, c_t, stretch[q]);
+                PairRecord pr;
+                pr.i = i;
+                pr.k = k;
+                pr.fx = o.fn * nx + o.ft * tx;
+                pr.fy = o.fn * ny + o.ft * ty;
+                pr.torque = -arm * o.ft;
+                pr.power_normal = o.power_normal_damping;
+                pr.power_tangential = o.power_tangential_damping;
+                pr.tangential_work_rate = o.ft * c_t;
+                pr.spring_normal = normal_spring_energy(cp, overlap);
+                pr.spring_tangential = tangential_spring_energy(cp, o.stretch);
+                pr.overlap = overlap;
+                rec.emplace_back(q, pr);
+                pfn[q] = o.fn;
+                pft[q] = o.ft;
+                stretch[q] = o.stretch + dt * (1.5 * c_t - 0.5 * ctp[q]);
+                ctp[q] = c_t;
+            }
+        }
+    };
+    if (nthreads > 1) {
+#pragma omp parallel num_threads(nthreads)
+        {
+            // Contiguous blocks of the active list, one per thread.
+            const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+            contact_pass(t, n_active * t / nt, n_active * (t + 1) / nt);
+        }
+    } else {
+        contact_pass(0, 0, n_active);
+    }
     auto& rec = lazy_records_;
     rec.clear();
     woken_.clear();
-    const std::size_t n_active = active_list_.size();
-    for (std::size_t slot = 0; slot < n_active; ++slot) {
-        const std::int32_t a = active_list_[slot];
-        if (slot + kPrefetch < n_active) {
-            const std::int32_t later = active_list_[slot + kPrefetch];
-            __builtin_prefetch(&s_.x[later]);
-            __builtin_prefetch(&s_.y[later]);
-            __builtin_prefetch(&full_start_[later]);
-            __builtin_prefetch(&full_j_[full_start_[active_list_[slot + kPrefetch / 2]]]);
-        }
-        const double xa = s_.x[a], ya = s_.y[a];
-        for (std::int32_t f = full_start_[a]; f < full_start_[a + 1]; ++f) {
-            const std::int32_t b = full_j_[f];
-            const bool b_active = free_[b].active != 0;
-            if (b_active && b < a) continue; // evaluated from b
-            const double xb = b_active ? s_.x[b] : free_x(b, step);
-            const double yb = b_active ? s_.y[b] : free_y(b, step);
-            // The sweep's orientation: i < k, separation x_i - x_k (simulation.cpp).
-            const std::int32_t i = std::min(a, b), k = std::max(a, b);
-            double dx = i == a ? xa - xb : xb - xa;
-            double dy = i == a ? ya - yb : yb - ya;
-            if (dx > half_lx)
-                dx += -lx;
-            else if (dx < -half_lx)
-                dx += lx;
-            if (periodic_y) {
-                if (dy > half_ly)
-                    dy += -ly;
-                else if (dy < -half_ly)
-                    dy += ly;
-            }
-            const std::int32_t q = full_q_[f];
-            const double r2 = dx * dx + dy * dy;
-            if (r2 >= d2) continue; // (a pair that stopped touching is reset below)
-            if (!b_active) woken_.push_back(b);
-            const double r = std::sqrt(r2);
-            const double nx = dx / r, ny = dy / r;
-            const double tx = -ny, ty = nx;
-            const double overlap = d - r;
-            const double arm = 0.5 * r; // docs/dem.md: centre to contact point
-            const double dvx = vx[i] - vx[k], dvy = vy[i] - vy[k];
-            const double v_n = dvx * nx + dvy * ny;
-            const double c_t = dvx * tx + dvy * ty - arm * (om[i] + om[k]);
-            if (!touching[q]) {
-                touching[q] = 1;
-                stretch[q] = initial_tangential_stretch(overlap, v_n, c_t, dt);
-                ctp[q] = c_t;
-            }
-            const ContactOutcome o = linear_spring_dashpot(cp, overlap, v_n, c_t, stretch[q]);
-            PairRecord pr;
-            pr.i = i;
-            pr.k = k;
-            pr.fx = o.fn * nx + o.ft * tx;
-            pr.fy = o.fn * ny + o.ft * ty;
-            pr.torque = -arm * o.ft;
-            pr.power_normal = o.power_normal_damping;
-            pr.power_tangential = o.power_tangential_damping;
-            pr.tangential_work_rate = o.ft * c_t;
-            pr.spring_normal = normal_spring_energy(cp, overlap);
-            pr.spring_tangential = tangential_spring_energy(cp, o.stretch);
-            pr.overlap = overlap;
-            rec.emplace_back(q, pr);
-            pfn[q] = o.fn;
-            pft[q] = o.ft;
-            stretch[q] = o.stretch + dt * (1.5 * c_t - 0.5 * ctp[q]);
-            ctp[q] = c_t;
-        }
+    for (int t = 0; t < nthreads; ++t) {
+        const auto& rt = lazy_records_t_[static_cast<std::size_t>(t)];
+        rec.insert(rec.end(), rt.begin(), rt.end());
+        const auto& wt = woken_t_[static_cast<std::size_t>(t)];
+        woken_.insert(woken_.end(), wt.begin(), wt.end());
     }
     // Free disks found touching start being integrated at this step.
     const std::size_t before = active_list_.size();

@@ -49,8 +49,6 @@ void Simulation::setup() {
     // 1.9x faster at N = 50000), so small systems run on one thread.
     threads_used_ =
         p_.system.n_particles >= p_.parallel_min_particles ? std::max(1, p_.threads) : 1;
-    // Lazy free flight runs on one thread: its per-step work is the few active disks.
-    if (p_.lazy_free_flight) threads_used_ = 1;
     half_skin2_ = 0.25 * p_.neighbor.skin * p_.neighbor.skin;
     if (p_.wall.enabled) {
         n_wall_disks_ = std::max(1, static_cast<int>(std::lround(box_.lx / p_.wall.disk_spacing)));

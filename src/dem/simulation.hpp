@@ -225,13 +225,16 @@ class Simulation {
     };
     std::vector<FreeState> free_;
     std::vector<std::int32_t> touching_prev_; // half-list slots touching at the last pass
+    std::vector<std::uint8_t> active_status_; // integrate_active's per-slot marks
     std::vector<std::int32_t> full_start_, full_j_, full_q_; // both directions, half-list slot
     std::vector<std::vector<Wake>> calendar_; // bucket k: wakes due at step calendar_base_ + k
     std::int64_t calendar_base_ = 0;
     std::int64_t rebuild_due_ = 0; // the free disks may have moved skin/2 by this step
     std::int64_t integrated_particle_steps_ = 0;
     mutable std::int64_t synced_step_ = -1;
-    std::vector<std::pair<std::int32_t, PairRecord>> lazy_records_;    // (half-list slot, record)
+    std::vector<std::pair<std::int32_t, PairRecord>> lazy_records_; // (half-list slot, record)
+    std::vector<std::vector<std::pair<std::int32_t, PairRecord>>> lazy_records_t_; // per thread
+    std::vector<std::vector<std::int32_t>> woken_t_;                               // per thread
     std::vector<std::pair<std::int32_t, std::int64_t>> pending_wakes_; // (partner, step)
 };
 

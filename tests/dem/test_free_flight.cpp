@@ -127,3 +127,22 @@ TEST(FreeFlight, CheckpointOfALazyRunRestoresBitIdentically) {
     sweep.lazy_free_flight = false;
     EXPECT_THROW(dem::Simulation::from_checkpoint(sweep, a.checkpoint()), std::invalid_argument);
 }
+
+TEST(FreeFlight, ThreadCountDoesNotChangeTheBits) {
+    // Two threads share the active disks' update and contact pass; quiet disks go free in
+    // list order on one thread, and forces are applied in pair order: the same bits.
+    auto p = paper(true, 7);
+    p.system.n_particles = 3000;
+    p.system.channel_width = 100;
+    p.parallel_min_particles = 0;
+    auto p2 = p;
+    p2.threads = 2;
+    dem::Simulation a(p), b(p2);
+    ASSERT_EQ(b.threads_used(), 2);
+    a.advance(4000);
+    b.advance(4000);
+    ASSERT_GT(a.contacts().size(), 0u);
+    EXPECT_EQ(max_deviation(a, b), 0.0);
+    EXPECT_EQ(a.energetics().dissipated(), b.energetics().dissipated());
+    EXPECT_EQ(a.integrated_particle_steps(), b.integrated_particle_steps());
+}
