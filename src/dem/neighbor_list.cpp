@@ -52,6 +52,7 @@ void NeighborList::build(const std::vector<double>& x, const std::vector<double>
         const int ncell = ncx * ncy;
         cell_start_.assign(static_cast<std::size_t>(ncell) + 1, 0);
         cell_of_.resize(static_cast<std::size_t>(n));
+        cell_y_.resize(static_cast<std::size_t>(n));
         for (std::int32_t i = 0; i < n; ++i) {
             int cx = static_cast<int>(x[i] / cwx);
             int cy = static_cast<int>((y[i] + 0.5 * box.ly) / cwy);
@@ -59,6 +60,7 @@ void NeighborList::build(const std::vector<double>& x, const std::vector<double>
             cy = std::clamp(cy, 0, ncy - 1);
             const int c = cy * ncx + cx;
             cell_of_[i] = c;
+            cell_y_[i] = cy;
             ++cell_start_[c + 1];
         }
         for (int c = 0; c < ncell; ++c)
@@ -70,18 +72,24 @@ void NeighborList::build(const std::vector<double>& x, const std::vector<double>
             for (std::int32_t i = 0; i < n; ++i)
                 cell_items_[fill[cell_of_[i]]++] = i;
         }
+        // (Wrapped by comparison, not %: nine integer divisions per particle were most of
+        // the cost of a build.)
         for (std::int32_t i = 0; i < n; ++i) {
             const int c = cell_of_[i];
-            const int cx = c % ncx, cy = c / ncx;
+            const int cy = cell_y_[i], cx = c - cy * ncx;
             const std::size_t first = new_j_.size();
             for (int oy = -1; oy <= 1; ++oy) {
                 int yy = cy + oy;
                 if (yy < 0 || yy >= ncy) {
                     if (!box.periodic_y) continue;
-                    yy = (yy + ncy) % ncy;
+                    yy += yy < 0 ? ncy : -ncy;
                 }
                 for (int ox = -1; ox <= 1; ++ox) {
-                    const int xx = (cx + ox + ncx) % ncx;
+                    int xx = cx + ox;
+                    if (xx < 0)
+                        xx += ncx;
+                    else if (xx >= ncx)
+                        xx -= ncx;
                     const int cc = yy * ncx + xx;
                     for (int q = cell_start_[cc]; q < cell_start_[cc + 1]; ++q) {
                         const std::int32_t k = cell_items_[q];

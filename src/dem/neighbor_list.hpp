@@ -33,7 +33,7 @@ struct NeighborList {
                double cutoff);
 
   private:
-    std::vector<std::int32_t> cell_start_, cell_items_, cell_of_;
+    std::vector<std::int32_t> cell_start_, cell_items_, cell_of_, cell_y_;
     std::vector<std::int32_t> new_start_, new_j_;
     std::vector<double> new_sx_, new_sy_;
     std::vector<double> new_stretch_, new_ct_, new_fn_, new_ft_;
