@@ -19,11 +19,14 @@ GRANSHEAR_LATE_SNAPSHOT=$snap build/release/bench/bench_dem --benchmark_repetiti
   --benchmark_report_aggregates_only=true --benchmark_filter="${BENCH_FILTER:-(run|floor|scaling)}" 2>/dev/null |
   grep -E '_median|^Benchmark|^-' || true
 if command -v perf >/dev/null && [ "${BENCH_PERF:-1}" = 1 ]; then
-  echo "== perf profile, clustered state, lazy, 1 thread (self time by function)"
-  GRANSHEAR_LATE_SNAPSHOT=$snap perf record -q -o out/bench-perf.data build/release/bench/bench_dem \
-    --benchmark_filter='run/clustered/1/1' --benchmark_min_time=3 >/dev/null 2>&1 &&
-    perf report -i out/bench-perf.data --no-children --percent-limit 1 --stdio 2>/dev/null |
-    grep -E '^ +[0-9]' | sed -E 's/\(.*//' | head -20 || echo "(perf unavailable here)"
+  echo "== perf profile of the whole paper run (lazy, 1 thread, fields sampled): self time"
+  if perf record -q -o out/bench-perf.data "$bin" dem configs/paper.toml --out out/bench-perf-run \
+    --force -q --set run.threads=1 >/dev/null 2>&1; then
+    perf report -i out/bench-perf.data --no-children --stdio --sort symbol 2>/dev/null |
+      /usr/bin/python3 bench/perf_breakdown.py
+  else
+    echo "(perf cannot record here)"
+  fi
 fi
 echo "== whole paper run (t = 380, fields sampled every 0.1)"
 for engine in lazy sweep; do
