@@ -328,7 +328,7 @@ void Simulation::rebuild_lazy() {
         free_[i].xb = x_build_[i];
         free_[i].yb = y_build_[i];
     }
-    nl_.build(s_.x, s_.y, box_, cutoff_);
+    nl_.build(s_.x, s_.y, box_, cutoff_, threads_used_);
     touching_prev_.clear();
     for (std::size_t q = 0; q < nl_.pairs(); ++q)
         if (nl_.touching[q]) touching_prev_.push_back(static_cast<std::int32_t>(q));
@@ -359,19 +359,40 @@ void Simulation::rebuild_lazy() {
         bucket.clear();
     calendar_.resize(static_cast<std::size_t>(rebuild_due_ - step_ + 1));
     calendar_base_ = step_;
-    // Every pair of free disks: when may it touch?
-    for (std::int32_t i = 0; i < n; ++i) {
-        if (free_[i].active) continue;
-        for (std::int32_t q = nl_.start[i]; q < nl_.start[i + 1]; ++q) {
-            const std::int32_t k = nl_.j[q];
-            if (free_[k].active) continue;
-            const std::int64_t touch =
-                predict_touch(i, k, step_, s_.x[i], s_.y[i], s_.x[k], s_.y[k]);
-            if (touch < 0) continue;
-            schedule({i, k, free_[i].generation, free_[k].generation},
-                     std::max(step_, touch - kWakeMargin));
+    // Every pair of free disks: when may it touch?  (Blocks of disks on the threads, the
+    // wakes scheduled in disk order afterwards: the same calendar for any thread count.)
+    auto predict_rows = [&](std::int32_t i0, std::int32_t i1,
+                            std::vector<std::pair<Wake, std::int64_t>>& out) {
+        for (std::int32_t i = i0; i < i1; ++i) {
+            if (free_[i].active) continue;
+            for (std::int32_t q = nl_.start[i]; q < nl_.start[i + 1]; ++q) {
+                const std::int32_t k = nl_.j[q];
+                if (free_[k].active) continue;
+                const std::int64_t touch =
+                    predict_touch(i, k, step_, s_.x[i], s_.y[i], s_.x[k], s_.y[k]);
+                if (touch < 0) continue;
+                out.push_back({{i, k, free_[i].generation, free_[k].generation},
+                               std::max(step_, touch - kWakeMargin)});
+            }
         }
+    };
+    const int nthreads = threads_used_;
+    if (static_cast<int>(predicted_t_.size()) < nthreads)
+        predicted_t_.resize(static_cast<std::size_t>(nthreads));
+    for (auto& v : predicted_t_)
+        v.clear();
+    if (nthreads > 1) {
+#pragma omp parallel for schedule(static, 1) num_threads(nthreads)
+        for (int t = 0; t < nthreads; ++t)
+            predict_rows(static_cast<std::int32_t>(std::int64_t{n} * t / nthreads),
+                         static_cast<std::int32_t>(std::int64_t{n} * (t + 1) / nthreads),
+                         predicted_t_[static_cast<std::size_t>(t)]);
+    } else {
+        predict_rows(0, n, predicted_t_[0]);
     }
+    for (const auto& part : predicted_t_)
+        for (const auto& [w, at] : part)
+            schedule(w, at);
     synced_step_ = step_;
     ++rebuilds_;
 }

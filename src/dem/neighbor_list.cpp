@@ -15,38 +15,15 @@ inline double image_shift(double d, double l) {
 } // namespace
 
 void NeighborList::build(const std::vector<double>& x, const std::vector<double>& y, const Box& box,
-                         double cutoff) {
+                         double cutoff, int threads) {
     const auto n = static_cast<std::int32_t>(x.size());
     const double cut2 = cutoff * cutoff;
     const int ncx = static_cast<int>(std::floor(box.lx / cutoff));
     const int ncy = static_cast<int>(std::floor(box.ly / cutoff));
+    const bool all_pairs = ncx < 3 || ncy < 3; // tiny box
     new_start_.assign(static_cast<std::size_t>(n) + 1, 0);
-    new_j_.clear();
-    new_sx_.clear();
-    new_sy_.clear();
 
-    auto consider = [&](std::int32_t i, std::int32_t k) {
-        double dx = x[i] - x[k];
-        double dy = y[i] - y[k];
-        const double sx = image_shift(dx, box.lx);
-        const double sy = box.periodic_y ? image_shift(dy, box.ly) : 0.0;
-        dx += sx;
-        dy += sy;
-        if (dx * dx + dy * dy < cut2) {
-            new_j_.push_back(k);
-            new_sx_.push_back(sx);
-            new_sy_.push_back(sy);
-        }
-    };
-
-    if (ncx < 3 || ncy < 3) {
-        // Tiny box: all pairs.
-        for (std::int32_t i = 0; i < n; ++i) {
-            for (std::int32_t k = i + 1; k < n; ++k)
-                consider(i, k);
-            new_start_[i + 1] = static_cast<std::int32_t>(new_j_.size());
-        }
-    } else {
+    if (!all_pairs) {
         // Counting sort of particles into cells.
         const double cwx = box.lx / ncx, cwy = box.ly / ncy;
         const int ncell = ncx * ncy;
@@ -66,59 +43,113 @@ void NeighborList::build(const std::vector<double>& x, const std::vector<double>
         for (int c = 0; c < ncell; ++c)
             cell_start_[c + 1] += cell_start_[c];
         cell_items_.resize(static_cast<std::size_t>(n));
-        {
-            auto& fill = fill_;
-            fill.assign(cell_start_.begin(), cell_start_.end() - 1);
-            for (std::int32_t i = 0; i < n; ++i)
-                cell_items_[fill[cell_of_[i]]++] = i;
-        }
-        // (Wrapped by comparison, not %: nine integer divisions per particle were most of
-        // the cost of a build.)
-        for (std::int32_t i = 0; i < n; ++i) {
-            const int c = cell_of_[i];
-            const int cy = cell_y_[i], cx = c - cy * ncx;
-            const std::size_t first = new_j_.size();
-            for (int oy = -1; oy <= 1; ++oy) {
-                int yy = cy + oy;
-                if (yy < 0 || yy >= ncy) {
-                    if (!box.periodic_y) continue;
-                    yy += yy < 0 ? ncy : -ncy;
-                }
-                for (int ox = -1; ox <= 1; ++ox) {
-                    int xx = cx + ox;
-                    if (xx < 0)
-                        xx += ncx;
-                    else if (xx >= ncx)
-                        xx -= ncx;
-                    const int cc = yy * ncx + xx;
-                    for (int q = cell_start_[cc]; q < cell_start_[cc + 1]; ++q) {
-                        const std::int32_t k = cell_items_[q];
-                        if (k > i) consider(i, k);
-                    }
-                }
-            }
-            // j ascending within each i, so the history merge below is a linear pass.
-            const std::size_t last = new_j_.size();
-            if (last - first > 1) {
-                // small insertion sort of (j, sx, sy)
-                for (std::size_t a = first + 1; a < last; ++a) {
-                    const auto jj = new_j_[a];
-                    const double sx = new_sx_[a], sy = new_sy_[a];
-                    std::size_t b = a;
-                    while (b > first && new_j_[b - 1] > jj) {
-                        new_j_[b] = new_j_[b - 1];
-                        new_sx_[b] = new_sx_[b - 1];
-                        new_sy_[b] = new_sy_[b - 1];
-                        --b;
-                    }
-                    new_j_[b] = jj;
-                    new_sx_[b] = sx;
-                    new_sy_[b] = sy;
-                }
-            }
-            new_start_[i + 1] = static_cast<std::int32_t>(last);
-        }
+        auto& fill = fill_;
+        fill.assign(cell_start_.begin(), cell_start_.end() - 1);
+        for (std::int32_t i = 0; i < n; ++i)
+            cell_items_[fill[cell_of_[i]]++] = i;
     }
+
+    // The rows of particles [i0, i1) (pairs i < k within the cutoff, k ascending) appended
+    // to (rj, rsx, rsy); row lengths into new_start_[i + 1].
+    auto rows = [&](std::int32_t i0, std::int32_t i1, std::vector<std::int32_t>& rj,
+                    std::vector<double>& rsx, std::vector<double>& rsy) {
+        auto consider = [&](std::int32_t i, std::int32_t k) {
+            double dx = x[i] - x[k];
+            double dy = y[i] - y[k];
+            const double sx = image_shift(dx, box.lx);
+            const double sy = box.periodic_y ? image_shift(dy, box.ly) : 0.0;
+            dx += sx;
+            dy += sy;
+            if (dx * dx + dy * dy < cut2) {
+                rj.push_back(k);
+                rsx.push_back(sx);
+                rsy.push_back(sy);
+            }
+        };
+        for (std::int32_t i = i0; i < i1; ++i) {
+            const std::size_t first = rj.size();
+            if (all_pairs) {
+                for (std::int32_t k = i + 1; k < n; ++k)
+                    consider(i, k);
+            } else {
+                // (Wrapped by comparison, not %.)
+                const int c = cell_of_[i];
+                const int cy = cell_y_[i], cx = c - cy * ncx;
+                for (int oy = -1; oy <= 1; ++oy) {
+                    int yy = cy + oy;
+                    if (yy < 0 || yy >= ncy) {
+                        if (!box.periodic_y) continue;
+                        yy += yy < 0 ? ncy : -ncy;
+                    }
+                    for (int ox = -1; ox <= 1; ++ox) {
+                        int xx = cx + ox;
+                        if (xx < 0)
+                            xx += ncx;
+                        else if (xx >= ncx)
+                            xx -= ncx;
+                        const int cc = yy * ncx + xx;
+                        for (int q = cell_start_[cc]; q < cell_start_[cc + 1]; ++q) {
+                            const std::int32_t k = cell_items_[q];
+                            if (k > i) consider(i, k);
+                        }
+                    }
+                }
+            }
+            // k ascending within each row, so the history merge below is a linear pass
+            // (a small insertion sort of (k, sx, sy)).
+            const std::size_t last = rj.size();
+            for (std::size_t a = first + 1; a < last; ++a) {
+                const auto jj = rj[a];
+                const double sx = rsx[a], sy = rsy[a];
+                std::size_t b = a;
+                while (b > first && rj[b - 1] > jj) {
+                    rj[b] = rj[b - 1];
+                    rsx[b] = rsx[b - 1];
+                    rsy[b] = rsy[b - 1];
+                    --b;
+                }
+                rj[b] = jj;
+                rsx[b] = sx;
+                rsy[b] = sy;
+            }
+            new_start_[i + 1] = static_cast<std::int32_t>(last - first);
+        }
+    };
+    new_j_.clear();
+    new_sx_.clear();
+    new_sy_.clear();
+    if (threads > 1 && n >= 2 * threads) {
+        // Contiguous blocks of particles, one per thread, concatenated in order: the same
+        // list as one thread builds.
+        if (static_cast<int>(part_j_.size()) < threads) {
+            part_j_.resize(static_cast<std::size_t>(threads));
+            part_sx_.resize(static_cast<std::size_t>(threads));
+            part_sy_.resize(static_cast<std::size_t>(threads));
+        }
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+        for (int t = 0; t < threads; ++t) {
+            auto& pj = part_j_[static_cast<std::size_t>(t)];
+            auto& psx = part_sx_[static_cast<std::size_t>(t)];
+            auto& psy = part_sy_[static_cast<std::size_t>(t)];
+            pj.clear();
+            psx.clear();
+            psy.clear();
+            rows(static_cast<std::int32_t>(std::int64_t{n} * t / threads),
+                 static_cast<std::int32_t>(std::int64_t{n} * (t + 1) / threads), pj, psx, psy);
+        }
+        for (int t = 0; t < threads; ++t) {
+            const auto& pj = part_j_[static_cast<std::size_t>(t)];
+            new_j_.insert(new_j_.end(), pj.begin(), pj.end());
+            const auto& psx = part_sx_[static_cast<std::size_t>(t)];
+            new_sx_.insert(new_sx_.end(), psx.begin(), psx.end());
+            const auto& psy = part_sy_[static_cast<std::size_t>(t)];
+            new_sy_.insert(new_sy_.end(), psy.begin(), psy.end());
+        }
+    } else {
+        rows(0, n, new_j_, new_sx_, new_sy_);
+    }
+    for (std::int32_t i = 0; i < n; ++i)
+        new_start_[i + 1] += new_start_[i];
 
     // Carry the contact history of pairs present in both lists.
     // (Into reused buffers: fresh ones of this size cost page faults at every rebuild.)

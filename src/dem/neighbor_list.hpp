@@ -29,8 +29,9 @@ struct NeighborList {
     // Rebuilds from positions (x must lie in [0, lx), y in the box) with the given cutoff
     // (pair distance below which a pair is listed), keeping the history of pairs that
     // stay listed.  Uses a cell list (O(N)); falls back to all pairs for tiny boxes.
+    // `threads` > 1 searches blocks of particles concurrently (the same list).
     void build(const std::vector<double>& x, const std::vector<double>& y, const Box& box,
-               double cutoff);
+               double cutoff, int threads = 1);
 
   private:
     std::vector<std::int32_t> cell_start_, cell_items_, cell_of_, cell_y_;
@@ -39,6 +40,8 @@ struct NeighborList {
     std::vector<double> new_stretch_, new_ct_, new_fn_, new_ft_;
     std::vector<std::uint8_t> new_touching_;
     std::vector<std::int32_t> fill_;
+    std::vector<std::vector<std::int32_t>> part_j_;
+    std::vector<std::vector<double>> part_sx_, part_sy_;
 };
 
 } // namespace gs::dem

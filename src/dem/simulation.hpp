@@ -235,6 +235,7 @@ class Simulation {
     std::vector<std::pair<std::int32_t, PairRecord>> lazy_records_; // (half-list slot, record)
     std::vector<std::vector<std::pair<std::int32_t, PairRecord>>> lazy_records_t_; // per thread
     std::vector<std::vector<std::int32_t>> woken_t_;                               // per thread
+    std::vector<std::vector<std::pair<Wake, std::int64_t>>> predicted_t_;          // per thread
     std::vector<std::pair<std::int32_t, std::int64_t>> pending_wakes_; // (partner, step)
 };
 
