@@ -39,9 +39,31 @@ constexpr double kInflate = 1e-6;
 // Active disks ahead whose state is prefetched.
 constexpr std::size_t kPrefetch = 8;
 
+// x mod l in [0, l): by one subtraction or addition where that is exact (Sterbenz), which
+// gives fmod's bits, else fmod (fmod costs about 30 ns, at every rebuild for every disk).
 inline double wrap(double x, double l) {
+    if (x >= 0) {
+        if (x < l) return x;
+        if (x < 2 * l) return x - l;
+    } else if (x > -l) {
+        return x + l;
+    }
     x = std::fmod(x, l);
     return x < 0 ? x + l : x;
+}
+
+// f(i) for i in [0, n), on `threads` threads (contiguous blocks) or, for one, without an
+// OpenMP region.
+template <class F>
+void for_each_index(int threads, std::int32_t n, F&& f) {
+    if (threads > 1) {
+#pragma omp parallel for schedule(static) num_threads(threads)
+        for (std::int32_t i = 0; i < n; ++i)
+            f(i);
+    } else {
+        for (std::int32_t i = 0; i < n; ++i)
+            f(i);
+    }
 }
 } // namespace
 
@@ -310,25 +332,26 @@ void Simulation::integrate_active() {
 
 void Simulation::rebuild_lazy() {
     const auto n = static_cast<std::int32_t>(s_.size());
-    for (std::int32_t i = 0; i < n; ++i) {
+    const int nthreads = threads_used_;
+    for_each_index(nthreads, n, [&](std::int32_t i) {
         if (!free_[i].active) {
             s_.x[i] = free_x(i, step_);
             s_.y[i] = free_y(i, step_);
         }
         s_.x[i] = wrap(s_.x[i], box_.lx);
         if (box_.periodic_y) s_.y[i] = wrap(s_.y[i] + 0.5 * box_.ly, box_.ly) - 0.5 * box_.ly;
-    }
+    });
     // Sorted at the first build too: random insertion leaves neighbours far apart in memory.
     if (static_cast<std::int64_t>(n) >= p_.neighbor.sort_min_particles &&
         rebuilds_ % p_.neighbor.sort_interval == 0)
         spatial_sort();
-    x_build_ = s_.x;
-    y_build_ = s_.y;
-    for (std::int32_t i = 0; i < n; ++i) {
-        free_[i].xb = x_build_[i];
-        free_[i].yb = y_build_[i];
-    }
-    nl_.build(s_.x, s_.y, box_, cutoff_, threads_used_);
+    x_build_.resize(s_.size());
+    y_build_.resize(s_.size());
+    for_each_index(nthreads, n, [&](std::int32_t i) {
+        free_[i].xb = x_build_[i] = s_.x[i];
+        free_[i].yb = y_build_[i] = s_.y[i];
+    });
+    nl_.build(s_.x, s_.y, box_, cutoff_, nthreads);
     touching_prev_.clear();
     for (std::size_t q = 0; q < nl_.pairs(); ++q)
         if (nl_.touching[q]) touching_prev_.push_back(static_cast<std::int32_t>(q));
@@ -376,7 +399,6 @@ void Simulation::rebuild_lazy() {
             }
         }
     };
-    const int nthreads = threads_used_;
     if (static_cast<int>(predicted_t_.size()) < nthreads)
         predicted_t_.resize(static_cast<std::size_t>(nthreads));
     for (auto& v : predicted_t_)

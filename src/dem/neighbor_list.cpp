@@ -165,6 +165,7 @@ void NeighborList::build(const std::vector<double>& x, const std::vector<double>
     nft.assign(m, 0.0);
     ntouch.assign(m, 0);
     if (start.size() == static_cast<std::size_t>(n) + 1) {
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
         for (std::int32_t i = 0; i < n; ++i) {
             std::int32_t a = start[i], ae = start[i + 1];
             for (std::int32_t b = new_start_[i]; b < new_start_[i + 1] && a < ae; ++b) {
