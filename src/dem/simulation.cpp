@@ -8,6 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace gs::dem {
 
@@ -241,8 +242,14 @@ void Simulation::spatial_sort() {
         std::sort(carried.begin(), carried.end(), [](const Carried& u, const Carried& v) {
             return u.a != v.a ? u.a < v.a : u.b < v.b;
         });
-        NeighborList kept;
+        // Refilled in place (its buffers keep their capacity: no page faults at the build).
+        NeighborList& kept = nl_;
         kept.start.assign(static_cast<std::size_t>(n) + 1, 0);
+        for (auto* v :
+             {&kept.shift_x, &kept.shift_y, &kept.stretch, &kept.ct_prev, &kept.fn, &kept.ft})
+            v->clear();
+        kept.j.clear();
+        kept.touching.clear();
         for (const auto& c : carried) {
             ++kept.start[c.a + 1];
             kept.j.push_back(c.b);
@@ -256,13 +263,21 @@ void Simulation::spatial_sort() {
         }
         for (std::int32_t i = 0; i < n; ++i)
             kept.start[i + 1] += kept.start[i];
-        nl_ = std::move(kept);
     }
+    // (Through reused scratch arrays: fresh copies of every array cost page faults.)
     auto permute = [&](auto& v) {
-        auto tmp = v;
+        using T = typename std::decay_t<decltype(v)>::value_type;
+        std::vector<T>* tmp;
+        if constexpr (std::is_same_v<T, double>)
+            tmp = &sort_scratch_double_;
+        else if constexpr (std::is_same_v<T, std::int64_t>)
+            tmp = &sort_scratch_int64_;
+        else
+            tmp = &sort_scratch_free_;
+        tmp->resize(v.size());
         for (std::int32_t k = 0; k < n; ++k)
-            tmp[k] = v[perm[k]];
-        v.swap(tmp);
+            (*tmp)[k] = v[perm[k]];
+        v.swap(*tmp);
     };
     for (auto* v : {&s_.x, &s_.y, &s_.vx, &s_.vy, &s_.omega, &s_.vx_prev, &s_.vy_prev, &s_.ax_prev,
                     &s_.ay_prev, &s_.alpha_prev, &s_.ax, &s_.ay, &s_.alpha})

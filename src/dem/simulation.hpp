@@ -236,6 +236,9 @@ class Simulation {
     std::vector<std::vector<std::pair<std::int32_t, PairRecord>>> lazy_records_t_; // per thread
     std::vector<std::vector<std::int32_t>> woken_t_;                               // per thread
     std::vector<std::vector<std::pair<Wake, std::int64_t>>> predicted_t_;          // per thread
+    std::vector<double> sort_scratch_double_; // spatial_sort's permutation buffers
+    std::vector<std::int64_t> sort_scratch_int64_;
+    std::vector<FreeState> sort_scratch_free_;
     std::vector<std::pair<std::int32_t, std::int64_t>> pending_wakes_; // (partner, step)
 };
 
