@@ -60,8 +60,9 @@ dem::DemParams dem_params_from_config(core::Config& cfg) {
         cfg.fail("run.threads", fmt::format("must lie in [0, 1024] (got {})", threads));
     p.threads = threads == 0 ? omp_get_num_procs() : static_cast<int>(threads);
     p.parallel_min_particles = cfg.get_int("run.parallel_min_particles", p.parallel_min_particles);
-    if (p.parallel_min_particles < 0)
-        cfg.fail("run.parallel_min_particles", "must not be negative");
+    if (p.parallel_min_particles < -1)
+        cfg.fail("run.parallel_min_particles",
+                 "must be -1 (the engine's default) or a particle count >= 0");
     const auto free_flight = cfg.get_string("run.free_flight", "lazy");
     if (free_flight != "lazy" && free_flight != "sweep")
         cfg.fail("run.free_flight",

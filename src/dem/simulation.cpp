@@ -55,8 +55,12 @@ void Simulation::setup() {
     // Below parallel_min_particles the threads would spend each step moving the particle
     // arrays between the cores' caches (measured: 2 threads 2.7x slower than 1 at N = 5000,
     // 1.9x faster at N = 50000), so small systems run on one thread.
-    threads_used_ =
-        p_.system.n_particles >= p_.parallel_min_particles ? std::max(1, p_.threads) : 1;
+    // The lazy engine's step is the few active disks: two threads pay off later (measured:
+    // slower at 5e4, 1.3x faster at 2e5 and 1e6).
+    const std::int64_t parallel_min = p_.parallel_min_particles >= 0 ? p_.parallel_min_particles
+                                      : p_.lazy_free_flight          ? DemParams::kParallelMinLazy
+                                                                     : DemParams::kParallelMinSweep;
+    threads_used_ = p_.system.n_particles >= parallel_min ? std::max(1, p_.threads) : 1;
     half_skin2_ = 0.25 * p_.neighbor.skin * p_.neighbor.skin;
     if (p_.wall.enabled) {
         n_wall_disks_ = std::max(1, static_cast<int>(std::lround(box_.lx / p_.wall.disk_spacing)));
