@@ -26,6 +26,7 @@ Simulation::Simulation(const DemParams& params, RestoreTag) : p_(params) {
 std::vector<std::uint8_t> Simulation::checkpoint() const {
     sync_positions();
     Writer w;
+    w.out.reserve(s_.size() * 256 + nl_.pairs() * 48 + 4096); // (about the checkpoint's size)
     w.pod(static_cast<std::uint64_t>(s_.size()));
     w.pod(step_);
     w.pod(rebuilds_);

@@ -440,20 +440,10 @@ void Simulation::advance_lazy() {
 }
 
 void Simulation::pair_forces_active() {
-    const ContactParams& cp = p_.contact;
     const double d = p_.system.diameter, d2 = d * d;
-    const double dt = p_.dt;
     const double lx = box_.lx, ly = box_.ly, half_lx = 0.5 * lx, half_ly = 0.5 * ly;
     const bool periodic_y = box_.periodic_y;
     const std::int64_t step = step_;
-    std::uint8_t* touching = nl_.touching.data();
-    double* stretch = nl_.stretch.data();
-    double* ctp = nl_.ct_prev.data();
-    double* pfn = nl_.fn.data();
-    double* pft = nl_.ft.data();
-    const double* vx = s_.vx.data();
-    const double* vy = s_.vy.data();
-    const double* om = s_.omega.data();
     // Phase 1 (parallel over the active disks): distance checks and the contact law.  Each
     // pair is evaluated by one disk only (the active one, or the lower index of two active
     // ones), so its history is written by one thread; forces go to per-thread records.
@@ -504,37 +494,7 @@ void Simulation::pair_forces_active() {
                 const double r2 = dx * dx + dy * dy;
                 if (r2 >= d2) continue; // (a pair that stopped touching is reset below)
                 if (!b_active) woken.push_back(b);
-                const double r = std::sqrt(r2);
-                const double nx = dx / r, ny = dy / r;
-                const double tx = -ny, ty = nx;
-                const double overlap = d - r;
-                const double arm = 0.5 * r; // docs/dem.md: centre to contact point
-                const double dvx = vx[i] - vx[k], dvy = vy[i] - vy[k];
-                const double v_n = dvx * nx + dvy * ny;
-                const double c_t = dvx * tx + dvy * ty - arm * (om[i] + om[k]);
-                if (!touching[q]) {
-                    touching[q] = 1;
-                    stretch[q] = initial_tangential_stretch(overlap, v_n, c_t, dt);
-                    ctp[q] = c_t;
-                }
-                const ContactOutcome o = linear_spring_dashpot(cp, overlap, v_n, c_t, stretch[q]);
-                PairRecord pr;
-                pr.i = i;
-                pr.k = k;
-                pr.fx = o.fn * nx + o.ft * tx;
-                pr.fy = o.fn * ny + o.ft * ty;
-                pr.torque = -arm * o.ft;
-                pr.power_normal = o.power_normal_damping;
-                pr.power_tangential = o.power_tangential_damping;
-                pr.tangential_work_rate = o.ft * c_t;
-                pr.spring_normal = normal_spring_energy(cp, overlap);
-                pr.spring_tangential = tangential_spring_energy(cp, o.stretch);
-                pr.overlap = overlap;
-                rec.emplace_back(q, pr);
-                pfn[q] = o.fn;
-                pft[q] = o.ft;
-                stretch[q] = o.stretch + dt * (1.5 * c_t - 0.5 * ctp[q]);
-                ctp[q] = c_t;
+                rec.push_back(pair_contact(i, k, q, dx, dy, r2));
             }
         }
     };
@@ -564,50 +524,27 @@ void Simulation::pair_forces_active() {
     merge_woken(before);
     // Forces applied in pair-slot order: the sweep's order.
     std::sort(rec.begin(), rec.end(),
-              [](const auto& u, const auto& v) { return u.first < v.first; });
+              [](const PairRecord& u, const PairRecord& v) { return u.q < v.q; });
     // Pairs that touched at the last pass and do not now have separated: their history is
     // reset, as the sweep does (without reading a flag for every listed pair).
     std::size_t r = 0;
     for (const std::int32_t q : touching_prev_) {
-        while (r < rec.size() && rec[r].first < q)
+        while (r < rec.size() && rec[r].q < q)
             ++r;
-        if (r < rec.size() && rec[r].first == q) continue;
-        touching[q] = 0;
-        stretch[q] = 0;
+        if (r < rec.size() && rec[r].q == q) continue;
+        nl_.touching[q] = 0;
+        nl_.stretch[q] = 0;
     }
     touching_prev_.clear();
-    for (const auto& qr : rec)
-        touching_prev_.push_back(qr.first);
-    const double inv_m = 1.0 / p_.system.mass, inv_i = 1.0 / p_.system.inertia;
-    double* ax = s_.ax.data();
-    double* ay = s_.ay.data();
-    double* al = s_.alpha.data();
-    std::int64_t* forced = last_forced_step_.data();
-    double pdn = 0, pdt = 0, pwt = 0, spring_n = 0, spring_t = 0;
-    for (const auto& [q, pr] : rec) {
-        (void)q;
-        if (pr.overlap > max_overlap_) {
-            max_overlap_ = pr.overlap;
-            max_overlap_particle_ = pr.i;
-        }
-        ax[pr.i] += pr.fx * inv_m;
-        ay[pr.i] += pr.fy * inv_m;
-        ax[pr.k] -= pr.fx * inv_m;
-        ay[pr.k] -= pr.fy * inv_m;
-        al[pr.i] += pr.torque * inv_i;
-        al[pr.k] += pr.torque * inv_i;
-        forced[pr.i] = forced[pr.k] = step;
-        pdn += pr.power_normal;
-        pdt += pr.power_tangential;
-        pwt += pr.tangential_work_rate;
-        spring_n += pr.spring_normal;
-        spring_t += pr.spring_tangential;
-    }
-    power_now_[0] += pdn;
-    power_now_[1] += pdt;
-    power_now_[2] += pwt;
-    spring_normal_ += spring_n;
-    spring_tangential_ += spring_t;
+    for (const PairRecord& pr : rec)
+        touching_prev_.push_back(pr.q);
+    double sums[5] = {0, 0, 0, 0, 0};
+    apply_pair_records(rec, sums);
+    power_now_[0] += sums[0];
+    power_now_[1] += sums[1];
+    power_now_[2] += sums[2];
+    spring_normal_ += sums[3];
+    spring_tangential_ += sums[4];
 }
 
 } // namespace gs::dem

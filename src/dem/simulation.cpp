@@ -442,24 +442,16 @@ void Simulation::compute_forces() {
 }
 
 void Simulation::pair_forces() {
-    const ContactParams& cp = p_.contact;
     const double d = p_.system.diameter, d2 = d * d;
-    const double dt = p_.dt;
     const auto n = static_cast<std::int32_t>(s_.size());
     const double* __restrict x = s_.x.data();
     const double* __restrict y = s_.y.data();
-    const double* __restrict vx = s_.vx.data();
-    const double* __restrict vy = s_.vy.data();
-    const double* __restrict om = s_.omega.data();
     const std::int32_t* __restrict start = nl_.start.data();
     const std::int32_t* __restrict nj = nl_.j.data();
     const double lx = box_.lx, ly = box_.ly, half_lx = 0.5 * lx, half_ly = 0.5 * ly;
     const bool periodic_y = box_.periodic_y;
     std::uint8_t* __restrict touching = nl_.touching.data();
     double* __restrict stretch = nl_.stretch.data();
-    double* __restrict ctp = nl_.ct_prev.data();
-    double* __restrict pfn = nl_.fn.data();
-    double* __restrict pft = nl_.ft.data();
     const int nthreads = threads_used_;
     if (static_cast<int>(pair_records_.size()) != nthreads) pair_records_.assign(nthreads, {});
 
@@ -497,81 +489,104 @@ void Simulation::pair_forces() {
                     }
                     continue;
                 }
-                const double r = std::sqrt(r2);
-                const double nx = dx / r, ny = dy / r; // n_ij from j to i
-                const double tx = -ny, ty = nx;        // t_ij
-                const double overlap = d - r;
-                // Lever arm: centre to contact point (mid-overlap), sigma/2 - overlap/2 = r/2.
-                // The paper writes sigma/2; the difference is O(overlap) ~ 1e-3 and with r/2
-                // the pair's angular momentum is conserved exactly (docs/dem.md).
-                const double arm = 0.5 * r;
-                const double dvx = vx[i] - vx[k], dvy = vy[i] - vy[k];
-                const double v_n = dvx * nx + dvy * ny;
-                // c_ij . t_ij with c_ij = c_i - c_j + (sigma/2) n_ij x (w_i + w_j), PAPER-NOTES 2
-                const double c_t = dvx * tx + dvy * ty - arm * (om[i] + om[k]);
-                if (!touching[q]) { // new contact
-                    touching[q] = 1;
-                    stretch[q] = initial_tangential_stretch(overlap, v_n, c_t, dt);
-                    ctp[q] = c_t; // AB2 history started with the current rate (Euler start)
-                }
-                const ContactOutcome o = linear_spring_dashpot(cp, overlap, v_n, c_t, stretch[q]);
-                PairRecord pr;
-                pr.i = i;
-                pr.k = k;
-                pr.fx = o.fn * nx + o.ft * tx;
-                pr.fy = o.fn * ny + o.ft * ty;
-                // Torque on both partners: -arm F_t (contact point at -arm n from i, +arm n
-                // from j).
-                pr.torque = -arm * o.ft;
-                pr.power_normal = o.power_normal_damping;
-                pr.power_tangential = o.power_tangential_damping;
-                pr.tangential_work_rate = o.ft * c_t;
-                pr.spring_normal = normal_spring_energy(cp, overlap);
-                pr.spring_tangential = tangential_spring_energy(cp, o.stretch);
-                pr.overlap = overlap;
-                rec.push_back(pr);
-                pfn[q] = o.fn;
-                pft[q] = o.ft;
-                // AB2 for the stretch, dw_t/dt = c_t, from the reset value.
-                stretch[q] = o.stretch + dt * (1.5 * c_t - 0.5 * ctp[q]);
-                ctp[q] = c_t;
+                rec.push_back(pair_contact(i, k, q, dx, dy, r2));
             }
         }
     }
     // Phase 2 (serial, few contacts): apply the forces in pair order.  The threads' blocks
     // are contiguous and ordered, so this order, and with it every sum, is the serial one:
     // results do not depend on the thread count.
+    double sums[5] = {0, 0, 0, 0, 0};
+    for (const auto& rec : pair_records_)
+        apply_pair_records(rec, sums);
+    power_now_[0] += sums[0];
+    power_now_[1] += sums[1];
+    power_now_[2] += sums[2];
+    spring_normal_ += sums[3];
+    spring_tangential_ += sums[4];
+}
+
+PairRecord Simulation::pair_contact(std::int32_t i, std::int32_t k, std::int32_t q, double dx,
+                                    double dy, double r2) {
+    const ContactParams& cp = p_.contact;
+    const double d = p_.system.diameter, dt = p_.dt;
+    const double* vx = s_.vx.data();
+    const double* vy = s_.vy.data();
+    const double* om = s_.omega.data();
+    std::uint8_t& touching = nl_.touching[q];
+    double& stretch = nl_.stretch[q];
+    double& ctp = nl_.ct_prev[q];
+    const double r = std::sqrt(r2);
+    const double nx = dx / r, ny = dy / r; // n_ij from j to i
+    const double tx = -ny, ty = nx;        // t_ij
+    const double overlap = d - r;
+    // Lever arm: centre to contact point (mid-overlap), sigma/2 - overlap/2 = r/2.
+    // The paper writes sigma/2; the difference is O(overlap) ~ 1e-3 and with r/2
+    // the pair's angular momentum is conserved exactly (docs/dem.md).
+    const double arm = 0.5 * r;
+    const double dvx = vx[i] - vx[k], dvy = vy[i] - vy[k];
+    const double v_n = dvx * nx + dvy * ny;
+    // c_ij . t_ij with c_ij = c_i - c_j + (sigma/2) n_ij x (w_i + w_j), PAPER-NOTES 2
+    const double c_t = dvx * tx + dvy * ty - arm * (om[i] + om[k]);
+    if (!touching) { // new contact
+        touching = 1;
+        stretch = initial_tangential_stretch(overlap, v_n, c_t, dt);
+        ctp = c_t; // AB2 history started with the current rate (Euler start)
+    }
+    const ContactOutcome o = linear_spring_dashpot(cp, overlap, v_n, c_t, stretch);
+    PairRecord pr;
+    pr.i = i;
+    pr.k = k;
+    pr.q = q;
+    pr.fx = o.fn * nx + o.ft * tx;
+    pr.fy = o.fn * ny + o.ft * ty;
+    // Torque on both partners: -arm F_t (contact point at -arm n from i, +arm n from j).
+    pr.torque = -arm * o.ft;
+    pr.power_normal = o.power_normal_damping;
+    pr.power_tangential = o.power_tangential_damping;
+    pr.tangential_work_rate = o.ft * c_t;
+    pr.spring_normal = normal_spring_energy(cp, overlap);
+    pr.spring_tangential = tangential_spring_energy(cp, o.stretch);
+    pr.overlap = overlap;
+    nl_.fn[q] = o.fn;
+    nl_.ft[q] = o.ft;
+    // AB2 for the stretch, dw_t/dt = c_t, from the reset value.
+    stretch = o.stretch + dt * (1.5 * c_t - 0.5 * ctp);
+    ctp = c_t;
+    return pr;
+}
+
+void Simulation::apply_pair_records(const std::vector<PairRecord>& records, double sums[5]) {
     const double inv_m = 1.0 / p_.system.mass, inv_i = 1.0 / p_.system.inertia;
     double* __restrict ax = s_.ax.data();
     double* __restrict ay = s_.ay.data();
     double* __restrict al = s_.alpha.data();
     std::int64_t* __restrict forced = last_forced_step_.data();
     const std::int64_t step = step_;
-    double pdn = 0, pdt = 0, pwt = 0, spring_n = 0, spring_t = 0;
-    for (const auto& rec : pair_records_)
-        for (const PairRecord& pr : rec) {
-            if (pr.overlap > max_overlap_) {
-                max_overlap_ = pr.overlap;
-                max_overlap_particle_ = pr.i;
-            }
-            ax[pr.i] += pr.fx * inv_m;
-            ay[pr.i] += pr.fy * inv_m;
-            ax[pr.k] -= pr.fx * inv_m;
-            ay[pr.k] -= pr.fy * inv_m;
-            al[pr.i] += pr.torque * inv_i;
-            al[pr.k] += pr.torque * inv_i;
-            forced[pr.i] = forced[pr.k] = step;
-            pdn += pr.power_normal;
-            pdt += pr.power_tangential;
-            pwt += pr.tangential_work_rate;
-            spring_n += pr.spring_normal;
-            spring_t += pr.spring_tangential;
+    double pdn = sums[0], pdt = sums[1], pwt = sums[2], spring_n = sums[3], spring_t = sums[4];
+    for (const PairRecord& pr : records) {
+        if (pr.overlap > max_overlap_) {
+            max_overlap_ = pr.overlap;
+            max_overlap_particle_ = pr.i;
         }
-    power_now_[0] += pdn;
-    power_now_[1] += pdt;
-    power_now_[2] += pwt;
-    spring_normal_ += spring_n;
-    spring_tangential_ += spring_t;
+        ax[pr.i] += pr.fx * inv_m;
+        ay[pr.i] += pr.fy * inv_m;
+        ax[pr.k] -= pr.fx * inv_m;
+        ay[pr.k] -= pr.fy * inv_m;
+        al[pr.i] += pr.torque * inv_i;
+        al[pr.k] += pr.torque * inv_i;
+        forced[pr.i] = forced[pr.k] = step;
+        pdn += pr.power_normal;
+        pdt += pr.power_tangential;
+        pwt += pr.tangential_work_rate;
+        spring_n += pr.spring_normal;
+        spring_t += pr.spring_tangential;
+    }
+    sums[0] = pdn;
+    sums[1] = pdt;
+    sums[2] = pwt;
+    sums[3] = spring_n;
+    sums[4] = spring_t;
 }
 
 void Simulation::wall_forces() {

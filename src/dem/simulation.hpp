@@ -70,6 +70,7 @@ struct ContactRecord {
 // force accumulation.
 struct PairRecord {
     std::int32_t i, k;
+    std::int32_t q; // slot of the pair in the half neighbour list
     double fx, fy, torque;
     double power_normal, power_tangential, tangential_work_rate;
     double spring_normal, spring_tangential;
@@ -153,6 +154,12 @@ class Simulation {
     void setup();
     void compute_forces();
     void pair_forces();
+    // The contact of the listed pair q = (i, k), i < k, separation (dx, dy) = x_i - x_k with
+    // r2 = |dx|^2 < sigma^2: the contact law on it, its history advanced (both engines).
+    PairRecord pair_contact(std::int32_t i, std::int32_t k, std::int32_t q, double dx, double dy,
+                            double r2);
+    // Applies the records' forces and sums their powers and energies, in the given order.
+    void apply_pair_records(const std::vector<PairRecord>& records, double sums[5]);
     void wall_forces();
     void integrate();
     void rebuild();
@@ -232,10 +239,10 @@ class Simulation {
     std::int64_t rebuild_due_ = 0; // the free disks may have moved skin/2 by this step
     std::int64_t integrated_particle_steps_ = 0;
     mutable std::int64_t synced_step_ = -1;
-    std::vector<std::pair<std::int32_t, PairRecord>> lazy_records_; // (half-list slot, record)
-    std::vector<std::vector<std::pair<std::int32_t, PairRecord>>> lazy_records_t_; // per thread
-    std::vector<std::vector<std::int32_t>> woken_t_;                               // per thread
-    std::vector<std::vector<std::pair<Wake, std::int64_t>>> predicted_t_;          // per thread
+    std::vector<PairRecord> lazy_records_;
+    std::vector<std::vector<PairRecord>> lazy_records_t_;                 // per thread
+    std::vector<std::vector<std::int32_t>> woken_t_;                      // per thread
+    std::vector<std::vector<std::pair<Wake, std::int64_t>>> predicted_t_; // per thread
     std::vector<double> sort_scratch_double_; // spatial_sort's permutation buffers
     std::vector<std::int64_t> sort_scratch_int64_;
     std::vector<FreeState> sort_scratch_free_;
