@@ -20,6 +20,8 @@
 // (1e-16 relative), which tests/dem/test_free_flight.cpp bounds.
 #include "dem/simulation.hpp"
 
+#include "dem/periodic.hpp"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -38,19 +40,6 @@ constexpr double kInflate = 1e-6;
 
 // Active disks ahead whose state is prefetched.
 constexpr std::size_t kPrefetch = 8;
-
-// x mod l in [0, l): by one subtraction or addition where that is exact (Sterbenz), which
-// gives fmod's bits, else fmod (fmod costs about 30 ns, at every rebuild for every disk).
-inline double wrap(double x, double l) {
-    if (x >= 0) {
-        if (x < l) return x;
-        if (x < 2 * l) return x - l;
-    } else if (x > -l) {
-        return x + l;
-    }
-    x = std::fmod(x, l);
-    return x < 0 ? x + l : x;
-}
 
 // f(i) for i in [0, n), on `threads` threads (contiguous blocks) or, for one, without an
 // OpenMP region.

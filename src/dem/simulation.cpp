@@ -1,5 +1,7 @@
 #include "dem/simulation.hpp"
 
+#include "dem/periodic.hpp"
+
 #include "dem/rng.hpp"
 
 #include <omp.h>
@@ -14,18 +16,6 @@ namespace gs::dem {
 
 namespace {
 constexpr int kBottom = 0, kTop = 1;
-
-// x mod l in [0, l), with fmod's bits (free_flight.cpp).
-inline double wrap(double x, double l) {
-    if (x >= 0) {
-        if (x < l) return x;
-        if (x < 2 * l) return x - l;
-    } else if (x > -l) {
-        return x + l;
-    }
-    x = std::fmod(x, l);
-    return x < 0 ? x + l : x;
-}
 } // namespace
 
 Simulation::Simulation(const DemParams& params) : p_(params) {
