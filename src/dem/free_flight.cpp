@@ -309,13 +309,7 @@ void Simulation::integrate_active() {
     }
     active_list_.resize(kept);
     integrated_particle_steps_ += static_cast<std::int64_t>(kept);
-    for (auto& w : walls_) {
-        w.offset += c1 * w.velocity - c0 * w.velocity_prev;
-        w.offset = wrap(w.offset, box_.lx);
-        w.velocity_prev = w.velocity;
-        w.velocity += c1 * w.accel - c0 * w.accel_prev;
-        w.accel_prev = w.accel;
-    }
+    advance_walls();
     if (exceeded) rebuild_due_ = std::min(rebuild_due_, n + 1);
 }
 
@@ -529,11 +523,7 @@ void Simulation::pair_forces_active() {
         touching_prev_.push_back(pr.q);
     double sums[5] = {0, 0, 0, 0, 0};
     apply_pair_records(rec, sums);
-    power_now_[0] += sums[0];
-    power_now_[1] += sums[1];
-    power_now_[2] += sums[2];
-    spring_normal_ += sums[3];
-    spring_tangential_ += sums[4];
+    add_pair_sums(sums);
 }
 
 } // namespace gs::dem

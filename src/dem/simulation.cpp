@@ -380,6 +380,13 @@ void Simulation::integrate() {
         const double dx = x[i] - xb[i], dy = y[i] - yb[i];
         exceeded = exceeded || dx * dx + dy * dy > half_skin2;
     }
+    advance_walls();
+    if (exceeded) rebuild();
+}
+
+// Wall positions and velocities, AB2 like the disks (the wall equation of motion).
+void Simulation::advance_walls() {
+    const double c1 = 1.5 * p_.dt, c0 = 0.5 * p_.dt;
     for (auto& w : walls_) {
         w.offset += c1 * w.velocity - c0 * w.velocity_prev;
         w.offset = wrap(w.offset, box_.lx);
@@ -387,7 +394,6 @@ void Simulation::integrate() {
         w.velocity += c1 * w.accel - c0 * w.accel_prev;
         w.accel_prev = w.accel;
     }
-    if (exceeded) rebuild();
 }
 
 void Simulation::compute_forces() {
@@ -489,11 +495,7 @@ void Simulation::pair_forces() {
     double sums[5] = {0, 0, 0, 0, 0};
     for (const auto& rec : pair_records_)
         apply_pair_records(rec, sums);
-    power_now_[0] += sums[0];
-    power_now_[1] += sums[1];
-    power_now_[2] += sums[2];
-    spring_normal_ += sums[3];
-    spring_tangential_ += sums[4];
+    add_pair_sums(sums);
 }
 
 PairRecord Simulation::pair_contact(std::int32_t i, std::int32_t k, std::int32_t q, double dx,
@@ -544,6 +546,14 @@ PairRecord Simulation::pair_contact(std::int32_t i, std::int32_t k, std::int32_t
     stretch = o.stretch + dt * (1.5 * c_t - 0.5 * ctp);
     ctp = c_t;
     return pr;
+}
+
+void Simulation::add_pair_sums(const double sums[5]) {
+    power_now_[0] += sums[0];
+    power_now_[1] += sums[1];
+    power_now_[2] += sums[2];
+    spring_normal_ += sums[3];
+    spring_tangential_ += sums[4];
 }
 
 void Simulation::apply_pair_records(const std::vector<PairRecord>& records, double sums[5]) {

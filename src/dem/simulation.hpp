@@ -160,8 +160,11 @@ class Simulation {
                             double r2);
     // Applies the records' forces and sums their powers and energies, in the given order.
     void apply_pair_records(const std::vector<PairRecord>& records, double sums[5]);
+    // Adds the sums of apply_pair_records to this step's powers and spring energies.
+    void add_pair_sums(const double sums[5]);
     void wall_forces();
     void integrate();
+    void advance_walls();
     void rebuild();
     void place_random();
     void spatial_sort();
