@@ -614,10 +614,9 @@ int run_dem(const DemOptions& o) {
     j["threads_used"] = sim.threads_used(); // 1 below run.parallel_min_particles
     j["free_flight"] = params.lazy_free_flight ? "lazy" : "sweep";
     // Fraction of the particle-steps integrated step by step (lazy); the rest were free.
-    j["integrated_fraction"] =
-        params.lazy_free_flight && ps > 0
-            ? static_cast<double>(sim.integrated_particle_steps()) / ps
-            : 1.0;
+    j["integrated_fraction"] = params.lazy_free_flight && ps > 0
+                                   ? static_cast<double>(sim.integrated_particle_steps()) / ps
+                                   : 1.0;
     j["seed"] = params.seed;
     j["rebuilds"] = sim.rebuilds();
     j["final_energy"] = ke.total();
