@@ -728,7 +728,12 @@ Registrar
                 "fields/t=<time>.csv (2D sigma x sigma cells), steady_profile.csv (the window "
                 "[fields.steady_start = t_end/2, t_end], block-averaging errors), stress.csv "
                 "(wall and bulk tau, p in P*), contacts.csv (contact and multi-body fractions, "
-                "coordination).");
+                "coordination).\n"
+                "Engine (docs/dem.md): run.free_flight = \"lazy\" (default: disks in free flight "
+                "are advanced analytically, only those near a contact are integrated) or "
+                "\"sweep\" (every disk every step, the reference path); run.threads (0 = all "
+                "cores) is used from run.parallel_min_particles disks on (default 1e5 lazy, "
+                "2e4 sweep); summary.json records threads_used and integrated_fraction.");
             return [o] { return run_dem(*o); };
         });
 
