@@ -39,6 +39,9 @@ TEST(CliDem, ConfigurationErrorsNameTheKeyAndExitWith2) {
         {"system.area_fraction=0.95", "system.area_fraction"},
         {"system.area_fraction=0.85", "system.area_fraction"}, // cannot be built by insertion
         {"run.threads=-2", "run.threads"},
+        {"run.free_flight=\\\"fast\\\"", "run.free_flight"}, // not lazy or sweep
+        {"run.parallel_min_particles=-5", "run.parallel_min_particles"},
+        {"neighbor.sort_interval=0", "neighbor.sort_interval"},
         {"contact.e_bar=0.85", "contact.e_bar"}, // both eta_n and e_bar
         {"wall.disk_spacing=0", "wall.disk_spacing"},
         {"bogus.key=1", "bogus"},
