@@ -47,7 +47,7 @@ class BadInput : public ::testing::Test {
     fs::path dir;
 };
 
-const std::string kPaper = std::string(GRANSHEAR_SOURCE_DIR) + "/configs/paper.toml";
+const std::string kPaper = gs::test::paper_config();
 
 } // namespace
 

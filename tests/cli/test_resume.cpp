@@ -26,7 +26,7 @@ std::string slurp(const fs::path& p) {
     ss << in.rdbuf();
     return ss.str();
 }
-const std::string kPaper = std::string(GRANSHEAR_SOURCE_DIR) + "/configs/paper.toml";
+const std::string kPaper = gs::test::paper_config();
 } // namespace
 
 TEST(Resume, InterruptedAndResumedRunWritesTheSameBytes) {

@@ -22,12 +22,9 @@ using Result = gs::test::CliResult;
 Result run(const std::string& args) {
     return gs::test::run_cli(args);
 }
-const std::string kPaper = std::string(GRANSHEAR_SOURCE_DIR) + "/configs/paper.toml";
+const std::string kPaper = gs::test::paper_config();
 fs::path tmpdir(const std::string& name) {
-    auto d = fs::temp_directory_path() /
-             ("granshear_test_fields_" + name + "_" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    return d;
+    return gs::test::fresh_temp_dir("fields_" + name);
 }
 } // namespace
 
