@@ -25,6 +25,12 @@ Simulation::Simulation(const DemParams& params, RestoreTag) : p_(params) {
 
 std::vector<std::uint8_t> Simulation::checkpoint() const {
     sync_positions();
+    if (p_.lazy_free_flight) // (the build positions change at every rebuild: not flushed)
+        for (std::size_t i = 0; i < s_.size(); ++i) {
+            x_build_[i] = records_[i].xb;
+            y_build_[i] = records_[i].yb;
+            last_forced_step_[i] = records_[i].forced;
+        }
     Writer w;
     w.out.reserve(s_.size() * 256 + nl_.pairs() * 48 + 4096); // (about the checkpoint's size)
     w.pod(static_cast<std::uint64_t>(s_.size()));
@@ -156,6 +162,7 @@ Simulation Simulation::from_checkpoint(const DemParams& params,
             if (sim.free_[i].active) sim.active_list_.push_back(static_cast<std::int32_t>(i));
         for (std::size_t q = 0; q < nl.pairs(); ++q)
             if (nl.touching[q]) sim.touching_prev_.push_back(static_cast<std::int32_t>(q));
+        sim.load_records(); // (the restored arrays hold the state)
     }
     return sim;
 }

@@ -71,7 +71,7 @@ double Simulation::free_y(std::int32_t i, std::int64_t step) const {
 }
 
 void Simulation::sync_positions() const {
-    if (!p_.lazy_free_flight || synced_step_ == step_) return;
+    if (!p_.lazy_free_flight || synced_step_ == step_ || free_.size() != s_.size()) return;
     const auto n = static_cast<std::int32_t>(s_.size());
     for (std::int32_t i = 0; i < n; ++i)
         if (!free_[i].active) {
@@ -79,6 +79,75 @@ void Simulation::sync_positions() const {
             s_.y[i] = free_y(i, step_);
         }
     synced_step_ = step_;
+}
+
+void Simulation::flush_records() {
+    auto copy = [&](std::int32_t i) {
+        const DiskRecord& r = records_[i];
+        s_.x[i] = r.x; // (a free disk's position is filled in by sync_positions)
+        s_.y[i] = r.y;
+        s_.vx[i] = r.vx;
+        s_.vy[i] = r.vy;
+        s_.omega[i] = r.omega;
+        s_.vx_prev[i] = r.vx_prev;
+        s_.vy_prev[i] = r.vy_prev;
+        s_.ax_prev[i] = r.ax_prev;
+        s_.ay_prev[i] = r.ay_prev;
+        s_.alpha_prev[i] = r.alpha_prev;
+        s_.ax[i] = r.ax;
+        s_.ay[i] = r.ay;
+        s_.alpha[i] = r.alpha;
+        x_build_[i] = r.xb;
+        y_build_[i] = r.yb;
+        last_forced_step_[i] = r.forced;
+    };
+    const auto n = static_cast<std::int32_t>(s_.size());
+    x_build_.resize(s_.size());
+    y_build_.resize(s_.size());
+    last_forced_step_.resize(s_.size());
+    if (full_flush_) {
+        for (std::int32_t i = 0; i < n; ++i)
+            copy(i);
+        std::fill(dirty_flag_.begin(), dirty_flag_.end(), 0);
+    } else {
+        for (const std::int32_t i : dirty_) {
+            copy(i);
+            dirty_flag_[i] = 0;
+        }
+    }
+    dirty_.clear();
+    full_flush_ = false;
+    synced_step_ = -1; // (the active disks' positions are current; the free ones' are not)
+}
+
+void Simulation::load_records() {
+    const std::size_t n = s_.size();
+    const bool fresh = records_.size() != n;
+    records_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        DiskRecord& r = records_[i];
+        r.x = s_.x[i];
+        r.y = s_.y[i];
+        r.vx = s_.vx[i];
+        r.vy = s_.vy[i];
+        r.omega = s_.omega[i];
+        r.ax = s_.ax[i];
+        r.ay = s_.ay[i];
+        r.alpha = s_.alpha[i];
+        r.vx_prev = s_.vx_prev[i];
+        r.vy_prev = s_.vy_prev[i];
+        r.ax_prev = s_.ax_prev[i];
+        r.ay_prev = s_.ay_prev[i];
+        r.alpha_prev = s_.alpha_prev[i];
+        if (fresh) { // (else the records' own build positions and forced steps stand)
+            r.xb = i < x_build_.size() ? x_build_[i] : s_.x[i];
+            r.yb = i < y_build_.size() ? y_build_[i] : s_.y[i];
+            r.forced = i < last_forced_step_.size() ? last_forced_step_[i] : step_;
+        }
+    }
+    dirty_flag_.assign(n, 0);
+    dirty_.clear();
+    arrays_changed_ = false;
 }
 
 void Simulation::reset_lazy() {
@@ -94,7 +163,9 @@ void Simulation::reset_lazy() {
     calendar_.clear();
     calendar_base_ = step_;
     rebuild_due_ = step_ + kMaxInterval;
-    synced_step_ = -1;
+    load_records();
+    for (auto& r : records_)
+        r.forced = step_; // every disk takes the full AB2 path for the first steps
 }
 
 void Simulation::build_full_list() {
@@ -158,26 +229,26 @@ void Simulation::merge_woken(std::size_t first) {
 
 void Simulation::wake(std::int32_t i, std::int64_t step) {
     if (free_[i].active) return;
-    s_.x[i] = free_x(i, step);
-    s_.y[i] = free_y(i, step);
+    DiskRecord& r = records_[i];
+    r.x = free_x(i, step);
+    r.y = free_y(i, step);
     // Free flight left a_n = a_{n-1} = 0 and v_{n-1} = v_n: the AB2 history of a free disk.
-    s_.vx_prev[i] = s_.vx[i];
-    s_.vy_prev[i] = s_.vy[i];
-    s_.ax_prev[i] = s_.ay_prev[i] = s_.alpha_prev[i] = 0.0;
-    s_.ax[i] = s_.ay[i] = s_.alpha[i] = 0.0;
+    r.vx_prev = r.vx;
+    r.vy_prev = r.vy;
+    r.ax_prev = r.ay_prev = r.alpha_prev = 0.0;
+    r.ax = r.ay = r.alpha = 0.0;
     free_[i].active = 1;
     // Kept active for the next three steps at least (as if it had felt a force now): a
     // predicted touch is up to kWakeMargin steps ahead.
-    last_forced_step_[i] = step;
+    r.forced = step;
     active_list_.push_back(i);
+    mark_dirty(i);
 }
 
 void Simulation::prefetch_state(std::int32_t i) const {
-    for (const std::vector<double>* v : std::initializer_list<const std::vector<double>*>{
-             &s_.x, &s_.y, &s_.vx, &s_.vy, &s_.omega, &s_.vx_prev, &s_.vy_prev, &s_.ax_prev,
-             &s_.ay_prev, &s_.alpha_prev, &s_.ax, &s_.ay, &s_.alpha, &x_build_, &y_build_})
-        __builtin_prefetch(v->data() + i);
-    __builtin_prefetch(&last_forced_step_[i]);
+    const char* r = reinterpret_cast<const char*>(&records_[i]);
+    __builtin_prefetch(r);
+    __builtin_prefetch(r + 64);
 }
 
 void Simulation::integrate_active() {
@@ -190,12 +261,11 @@ void Simulation::integrate_active() {
     const double ly = box_.ly, half_ly = 0.5 * ly;
     const bool periodic_y = box_.periodic_y;
     const double reach = 0.5 * (p_.system.diameter + p_.wall.disk_diameter);
-    Particles& s = s_;
-    std::int64_t* forced = last_forced_step_.data();
+    DiskRecord* rec = records_.data();
     // Separation from the build position (minimum image in the periodic directions).
-    auto moved = [&](std::int32_t i, double& dx, double& dy) {
-        dx = s.x[i] - x_build_[i];
-        dy = s.y[i] - y_build_[i];
+    auto moved = [&](const DiskRecord& r, double& dx, double& dy) {
+        dx = r.x - r.xb;
+        dy = r.y - r.yb;
         if (dx > half_lx)
             dx -= lx;
         else if (dx < -half_lx)
@@ -210,31 +280,33 @@ void Simulation::integrate_active() {
     // Adams-Bashforth 2, exactly as the sweep's full path (simulation.cpp); true when the
     // disk has now moved more than skin/2 since the build.
     auto update = [&](std::int32_t i) {
-        s.x[i] += c1 * s.vx[i] - c0 * s.vx_prev[i];
-        s.y[i] += c1 * s.vy[i] - c0 * s.vy_prev[i];
-        s.vx_prev[i] = s.vx[i];
-        s.vy_prev[i] = s.vy[i];
-        s.vx[i] += c1 * s.ax[i] - c0 * s.ax_prev[i];
-        s.vy[i] += c1 * s.ay[i] - c0 * s.ay_prev[i];
-        s.omega[i] += c1 * s.alpha[i] - c0 * s.alpha_prev[i];
-        s.ax_prev[i] = s.ax[i];
-        s.ay_prev[i] = s.ay[i];
-        s.alpha_prev[i] = s.alpha[i];
-        s.ax[i] = s.ay[i] = s.alpha[i] = 0.0;
+        DiskRecord& r = rec[i];
+        r.x += c1 * r.vx - c0 * r.vx_prev;
+        r.y += c1 * r.vy - c0 * r.vy_prev;
+        r.vx_prev = r.vx;
+        r.vy_prev = r.vy;
+        r.vx += c1 * r.ax - c0 * r.ax_prev;
+        r.vy += c1 * r.ay - c0 * r.ay_prev;
+        r.omega += c1 * r.alpha - c0 * r.alpha_prev;
+        r.ax_prev = r.ax;
+        r.ay_prev = r.ay;
+        r.alpha_prev = r.alpha;
+        r.ax = r.ay = r.alpha = 0.0;
         double dx, dy;
-        moved(i, dx, dy);
+        moved(r, dx, dy);
         return dx * dx + dy * dy > half_skin2;
     };
     // Free flight from x_n for a disk quiet for three force passes, unless it is within
     // reach of a wall row or a predicted touch with a free disk is imminent.
     auto& pending = pending_wakes_;
     auto try_free = [&](std::int32_t i) {
-        const double hx = c1 * s.vx[i] - c0 * s.vx[i];
-        const double hy = c1 * s.vy[i] - c0 * s.vy[i];
+        const DiskRecord& r = rec[i];
+        const double hx = c1 * r.vx - c0 * r.vx;
+        const double hy = c1 * r.vy - c0 * r.vy;
         if (p_.wall.enabled) {
             const double margin = reach + 2.0 * std::fabs(hy) + 1e-9;
-            if (std::fabs(s.y[i] - walls_[0].y_line) < margin ||
-                std::fabs(s.y[i] - walls_[1].y_line) < margin)
+            if (std::fabs(r.y - walls_[0].y_line) < margin ||
+                std::fabs(r.y - walls_[1].y_line) < margin)
                 return false;
         }
         pending.clear();
@@ -243,8 +315,7 @@ void Simulation::integrate_active() {
         for (std::int32_t q = full_start_[i]; q < full_start_[i + 1]; ++q) {
             const std::int32_t j = full_j_[q];
             if (free_[j].active) continue; // checked at every step while j is active
-            const std::int64_t touch =
-                predict_touch(i, j, n, s.x[i], s.y[i], free_x(j, n), free_y(j, n));
+            const std::int64_t touch = predict_touch(i, j, n, r.x, r.y, free_x(j, n), free_y(j, n));
             if (touch < 0) continue;
             const std::int64_t at = touch - kWakeMargin;
             if (at <= n + 1) return false;
@@ -252,12 +323,12 @@ void Simulation::integrate_active() {
         }
         free_[i].active = 0;
         ++free_[i].generation;
-        free_[i].x = s.x[i];
-        free_[i].y = s.y[i];
+        free_[i].x = r.x;
+        free_[i].y = r.y;
         free_[i].step = n;
         // Latest step at which this disk is still within skin/2 of its build position.
         double dx, dy;
-        moved(i, dx, dy);
+        moved(r, dx, dy);
         const double speed = std::sqrt(hx * hx + hy * hy);
         if (speed > 0) {
             const double room = half_skin * (1.0 - 1e-9) - std::sqrt(dx * dx + dy * dy);
@@ -284,7 +355,7 @@ void Simulation::integrate_active() {
         // cache): fetch a later one's state while this one is integrated.
         if (slot + static_cast<std::int64_t>(kPrefetch) < n_active)
             prefetch_state(active_list_[slot + kPrefetch]);
-        if (forced[i] < quiet_before) {
+        if (rec[i].forced < quiet_before) {
             status[slot] = 1;
             return false;
         }
@@ -316,23 +387,26 @@ void Simulation::integrate_active() {
 void Simulation::rebuild_lazy() {
     const auto n = static_cast<std::int32_t>(s_.size());
     const int nthreads = threads_used_;
+    DiskRecord* rec = records_.data();
     for_each_index(nthreads, n, [&](std::int32_t i) {
+        DiskRecord& r = rec[i];
         if (!free_[i].active) {
-            s_.x[i] = free_x(i, step_);
-            s_.y[i] = free_y(i, step_);
+            r.x = free_x(i, step_);
+            r.y = free_y(i, step_);
         }
-        s_.x[i] = wrap(s_.x[i], box_.lx);
-        if (box_.periodic_y) s_.y[i] = wrap(s_.y[i] + 0.5 * box_.ly, box_.ly) - 0.5 * box_.ly;
+        r.x = wrap(r.x, box_.lx);
+        if (box_.periodic_y) r.y = wrap(r.y + 0.5 * box_.ly, box_.ly) - 0.5 * box_.ly;
+        s_.x[i] = r.x; // (the search and the sort read the positions as arrays)
+        s_.y[i] = r.y;
     });
     // Sorted at the first build too: random insertion leaves neighbours far apart in memory.
     if (static_cast<std::int64_t>(n) >= p_.neighbor.sort_min_particles &&
         rebuilds_ % p_.neighbor.sort_interval == 0)
         spatial_sort();
-    x_build_.resize(s_.size());
-    y_build_.resize(s_.size());
+    rec = records_.data();
     for_each_index(nthreads, n, [&](std::int32_t i) {
-        free_[i].xb = x_build_[i] = s_.x[i];
-        free_[i].yb = y_build_[i] = s_.y[i];
+        free_[i].xb = rec[i].xb = s_.x[i];
+        free_[i].yb = rec[i].yb = s_.y[i];
     });
     nl_.build(s_.x, s_.y, box_, cutoff_, nthreads);
     touching_prev_.clear();
@@ -427,6 +501,8 @@ void Simulation::pair_forces_active() {
     const double lx = box_.lx, ly = box_.ly, half_lx = 0.5 * lx, half_ly = 0.5 * ly;
     const bool periodic_y = box_.periodic_y;
     const std::int64_t step = step_;
+    const RecordsAccess v = records();
+    const DiskRecord* rs = records_.data();
     // Phase 1 (parallel over the active disks): distance checks and the contact law.  Each
     // pair is evaluated by one disk only (the active one, or the lower index of two active
     // ones), so its history is written by one thread; forces go to per-thread records.
@@ -447,18 +523,17 @@ void Simulation::pair_forces_active() {
             const std::int32_t a = active_list_[slot];
             if (slot + static_cast<std::int64_t>(kPrefetch) < n_active) {
                 const std::int32_t later = active_list_[slot + kPrefetch];
-                __builtin_prefetch(&s_.x[later]);
-                __builtin_prefetch(&s_.y[later]);
+                __builtin_prefetch(&rs[later]);
                 __builtin_prefetch(&full_start_[later]);
                 __builtin_prefetch(&full_j_[full_start_[active_list_[slot + kPrefetch / 2]]]);
             }
-            const double xa = s_.x[a], ya = s_.y[a];
+            const double xa = rs[a].x, ya = rs[a].y;
             for (std::int32_t f = full_start_[a]; f < full_start_[a + 1]; ++f) {
                 const std::int32_t b = full_j_[f];
                 const bool b_active = free_[b].active != 0;
                 if (b_active && b < a) continue; // evaluated from b
-                const double xb = b_active ? s_.x[b] : free_x(b, step);
-                const double yb = b_active ? s_.y[b] : free_y(b, step);
+                const double xb = b_active ? rs[b].x : free_x(b, step);
+                const double yb = b_active ? rs[b].y : free_y(b, step);
                 // The sweep's orientation: i < k, separation x_i - x_k (simulation.cpp).
                 const std::int32_t i = std::min(a, b), k = std::max(a, b);
                 double dx = i == a ? xa - xb : xb - xa;
@@ -477,7 +552,7 @@ void Simulation::pair_forces_active() {
                 const double r2 = dx * dx + dy * dy;
                 if (r2 >= d2) continue; // (a pair that stopped touching is reset below)
                 if (!b_active) woken.push_back(b);
-                rec.push_back(pair_contact(i, k, q, dx, dy, r2));
+                rec.push_back(pair_contact(v, i, k, q, dx, dy, r2));
             }
         }
     };
@@ -522,7 +597,7 @@ void Simulation::pair_forces_active() {
     for (const PairRecord& pr : rec)
         touching_prev_.push_back(pr.q);
     double sums[5] = {0, 0, 0, 0, 0};
-    apply_pair_records(rec, sums);
+    apply_pair_records(v, rec, sums);
     add_pair_sums(sums);
 }
 

@@ -159,6 +159,7 @@ void Simulation::place_random() {
 }
 
 void Simulation::reset_history() {
+    sync_positions();
     nl_ = NeighborList{};
     if (id_.size() != s_.size()) {
         id_.resize(s_.size());
@@ -169,20 +170,29 @@ void Simulation::reset_history() {
     // Every particle takes the full AB2 path for the first steps (set before the build,
     // which may reorder the particles).
     last_forced_step_.assign(s_.size(), step_);
-    if (p_.lazy_free_flight) reset_lazy();
+    if (p_.lazy_free_flight) reset_lazy(); // (the state moves into the records)
     rebuild();
     first_step_ = true;
-    std::fill(s_.ax.begin(), s_.ax.end(), 0.0);
-    std::fill(s_.ay.begin(), s_.ay.end(), 0.0);
-    std::fill(s_.alpha.begin(), s_.alpha.end(), 0.0);
-    compute_forces();
-    const std::size_t n = s_.size();
-    for (std::size_t i = 0; i < n; ++i) {
-        s_.vx_prev[i] = s_.vx[i];
-        s_.vy_prev[i] = s_.vy[i];
-        s_.ax_prev[i] = s_.ax[i];
-        s_.ay_prev[i] = s_.ay[i];
-        s_.alpha_prev[i] = s_.alpha[i];
+    const auto n = static_cast<std::int32_t>(s_.size());
+    auto restart = [&](const auto& v) {
+        for (std::int32_t i = 0; i < n; ++i)
+            v.ax(i) = v.ay(i) = v.alpha(i) = 0.0;
+        compute_forces();
+        for (std::int32_t i = 0; i < n; ++i) {
+            v.vx_prev(i) = v.vx(i);
+            v.vy_prev(i) = v.vy(i);
+            v.ax_prev(i) = v.ax(i);
+            v.ay_prev(i) = v.ay(i);
+            v.alpha_prev(i) = v.alpha(i);
+        }
+    };
+    if (p_.lazy_free_flight) {
+        restart(records());
+        full_flush_ = true;
+        flush_records();
+        sync_positions();
+    } else {
+        restart(arrays());
     }
     for (auto& w : walls_) {
         w.velocity_prev = w.velocity;
@@ -266,6 +276,8 @@ void Simulation::spatial_sort() {
             tmp = &sort_scratch_double_;
         else if constexpr (std::is_same_v<T, std::int64_t>)
             tmp = &sort_scratch_int64_;
+        else if constexpr (std::is_same_v<T, DiskRecord>)
+            tmp = &sort_scratch_records_;
         else
             tmp = &sort_scratch_free_;
         tmp->resize(v.size());
@@ -273,14 +285,21 @@ void Simulation::spatial_sort() {
             (*tmp)[k] = v[perm[k]];
         v.swap(*tmp);
     };
-    for (auto* v : {&s_.x, &s_.y, &s_.vx, &s_.vy, &s_.omega, &s_.vx_prev, &s_.vy_prev, &s_.ax_prev,
-                    &s_.ay_prev, &s_.alpha_prev, &s_.ax, &s_.ay, &s_.alpha})
-        permute(*v);
-    permute(last_forced_step_);
-    permute(id_);
     if (p_.lazy_free_flight) {
+        // The state is in the records; the arrays hold only the positions, for the build
+        // (the rest is copied from the records at the end of advance()).
+        permute(records_);
         permute(free_);
+        permute(s_.x);
+        permute(s_.y);
+        full_flush_ = true;
+    } else {
+        for (auto* v : {&s_.x, &s_.y, &s_.vx, &s_.vy, &s_.omega, &s_.vx_prev, &s_.vy_prev,
+                        &s_.ax_prev, &s_.ay_prev, &s_.alpha_prev, &s_.ax, &s_.ay, &s_.alpha})
+            permute(*v);
+        permute(last_forced_step_);
     }
+    permute(id_);
     // Wall contact keys carry the particle index.
     const std::int64_t nw = n_wall_disks_;
     for (auto& c : wall_contacts_) {
@@ -320,8 +339,13 @@ void Simulation::rebuild() {
 
 void Simulation::advance(std::int64_t steps) {
     if (p_.lazy_free_flight) {
+        if (arrays_changed_ || records_.size() != s_.size())
+            load_records(); // (where the arrays were changed from outside)
+        for (const std::int32_t i : active_list_)
+            mark_dirty(i);
         for (std::int64_t k = 0; k < steps; ++k)
             advance_lazy();
+        flush_records();
         return;
     }
     for (std::int64_t k = 0; k < steps; ++k) {
@@ -405,7 +429,12 @@ void Simulation::compute_forces() {
         pair_forces_active();
     else
         pair_forces();
-    if (p_.wall.enabled) wall_forces();
+    if (p_.wall.enabled) {
+        if (p_.lazy_free_flight)
+            wall_forces(records());
+        else
+            wall_forces(arrays());
+    }
     // Energy bookkeeping: trapezoidal rule between the previous force pass and this one.
     const double dt = p_.dt;
     if (!first_step_) {
@@ -450,9 +479,10 @@ void Simulation::pair_forces() {
     double* __restrict stretch = nl_.stretch.data();
     const int nthreads = threads_used_;
     if (static_cast<int>(pair_records_.size()) != nthreads) pair_records_.assign(nthreads, {});
+    const ArraysAccess v = arrays();
 
-        // Phase 1 (parallel over i, contiguous blocks): distance checks and the contact law.
-        // Everything written here belongs to one pair; the forces go to per-thread records.
+    // Phase 1 (parallel over i, contiguous blocks): distance checks and the contact law.
+    // Everything written here belongs to one pair; the forces go to per-thread records.
 #pragma omp parallel num_threads(nthreads)
     {
         const int t = nthreads > 1 ? omp_get_thread_num() : 0;
@@ -485,7 +515,7 @@ void Simulation::pair_forces() {
                     }
                     continue;
                 }
-                rec.push_back(pair_contact(i, k, q, dx, dy, r2));
+                rec.push_back(pair_contact(v, i, k, q, dx, dy, r2));
             }
         }
     }
@@ -494,17 +524,15 @@ void Simulation::pair_forces() {
     // results do not depend on the thread count.
     double sums[5] = {0, 0, 0, 0, 0};
     for (const auto& rec : pair_records_)
-        apply_pair_records(rec, sums);
+        apply_pair_records(v, rec, sums);
     add_pair_sums(sums);
 }
 
-PairRecord Simulation::pair_contact(std::int32_t i, std::int32_t k, std::int32_t q, double dx,
-                                    double dy, double r2) {
+template <class Access>
+PairRecord Simulation::pair_contact(const Access& v, std::int32_t i, std::int32_t k, std::int32_t q,
+                                    double dx, double dy, double r2) {
     const ContactParams& cp = p_.contact;
     const double d = p_.system.diameter, dt = p_.dt;
-    const double* vx = s_.vx.data();
-    const double* vy = s_.vy.data();
-    const double* om = s_.omega.data();
     std::uint8_t& touching = nl_.touching[q];
     double& stretch = nl_.stretch[q];
     double& ctp = nl_.ct_prev[q];
@@ -516,10 +544,10 @@ PairRecord Simulation::pair_contact(std::int32_t i, std::int32_t k, std::int32_t
     // The paper writes sigma/2; the difference is O(overlap) ~ 1e-3 and with r/2
     // the pair's angular momentum is conserved exactly (docs/dem.md).
     const double arm = 0.5 * r;
-    const double dvx = vx[i] - vx[k], dvy = vy[i] - vy[k];
+    const double dvx = v.vx(i) - v.vx(k), dvy = v.vy(i) - v.vy(k);
     const double v_n = dvx * nx + dvy * ny;
     // c_ij . t_ij with c_ij = c_i - c_j + (sigma/2) n_ij x (w_i + w_j), PAPER-NOTES 2
-    const double c_t = dvx * tx + dvy * ty - arm * (om[i] + om[k]);
+    const double c_t = dvx * tx + dvy * ty - arm * (v.omega(i) + v.omega(k));
     if (!touching) { // new contact
         touching = 1;
         stretch = initial_tangential_stretch(overlap, v_n, c_t, dt);
@@ -556,12 +584,10 @@ void Simulation::add_pair_sums(const double sums[5]) {
     spring_tangential_ += sums[4];
 }
 
-void Simulation::apply_pair_records(const std::vector<PairRecord>& records, double sums[5]) {
+template <class Access>
+void Simulation::apply_pair_records(const Access& v, const std::vector<PairRecord>& records,
+                                    double sums[5]) {
     const double inv_m = 1.0 / p_.system.mass, inv_i = 1.0 / p_.system.inertia;
-    double* __restrict ax = s_.ax.data();
-    double* __restrict ay = s_.ay.data();
-    double* __restrict al = s_.alpha.data();
-    std::int64_t* __restrict forced = last_forced_step_.data();
     const std::int64_t step = step_;
     double pdn = sums[0], pdt = sums[1], pwt = sums[2], spring_n = sums[3], spring_t = sums[4];
     for (const PairRecord& pr : records) {
@@ -569,13 +595,13 @@ void Simulation::apply_pair_records(const std::vector<PairRecord>& records, doub
             max_overlap_ = pr.overlap;
             max_overlap_particle_ = pr.i;
         }
-        ax[pr.i] += pr.fx * inv_m;
-        ay[pr.i] += pr.fy * inv_m;
-        ax[pr.k] -= pr.fx * inv_m;
-        ay[pr.k] -= pr.fy * inv_m;
-        al[pr.i] += pr.torque * inv_i;
-        al[pr.k] += pr.torque * inv_i;
-        forced[pr.i] = forced[pr.k] = step;
+        v.ax(pr.i) += pr.fx * inv_m;
+        v.ay(pr.i) += pr.fy * inv_m;
+        v.ax(pr.k) -= pr.fx * inv_m;
+        v.ay(pr.k) -= pr.fy * inv_m;
+        v.alpha(pr.i) += pr.torque * inv_i;
+        v.alpha(pr.k) += pr.torque * inv_i;
+        v.forced(pr.i) = v.forced(pr.k) = step;
         pdn += pr.power_normal;
         pdt += pr.power_tangential;
         pwt += pr.tangential_work_rate;
@@ -589,7 +615,8 @@ void Simulation::apply_pair_records(const std::vector<PairRecord>& records, doub
     sums[4] = spring_t;
 }
 
-void Simulation::wall_forces() {
+template <class Access>
+void Simulation::wall_forces(const Access& v) {
     const ContactParams& cp = p_.contact;
     const double d = p_.system.diameter, radius = 0.5 * d;
     const double rw = 0.5 * p_.wall.disk_diameter;
@@ -612,7 +639,7 @@ void Simulation::wall_forces() {
             if (d0 * d0 >= reach2 && d1 * d1 >= reach2) continue;
             wake(i, step_);
         }
-        const double xi = s_.x[i], yi = s_.y[i];
+        const double xi = v.x(i), yi = v.y(i);
         for (int side = 0; side < 2; ++side) {
             Wall& w = walls_[side];
             const double dy = yi - w.y_line;
@@ -638,11 +665,11 @@ void Simulation::wall_forces() {
                 const double r = std::sqrt(r2);
                 const double nx = dx / r, ny = dy / r; // from the wall disk to the particle
                 const double tx = -ny, ty = nx;
-                const double dvx = s_.vx[i] - w.velocity, dvy = s_.vy[i];
+                const double dvx = v.vx(i) - w.velocity, dvy = v.vy(i);
                 const double v_n = dvx * nx + dvy * ny;
                 const double overlap = reach - r;
                 const double arm = radius - 0.5 * overlap; // centre to contact point
-                const double c_t = dvx * tx + dvy * ty - arm * s_.omega[i];
+                const double c_t = dvx * tx + dvy * ty - arm * v.omega(i);
                 WallContact c{key, initial_tangential_stretch(overlap, v_n, c_t, dt), c_t, 0, 0, nx,
                               ny};
                 if (old < wall_contacts_.size() && wall_contacts_[old].key == key) {
@@ -655,10 +682,10 @@ void Simulation::wall_forces() {
                     max_overlap_particle_ = i;
                 }
                 const double fx = o.fn * nx + o.ft * tx, fy = o.fn * ny + o.ft * ty;
-                s_.ax[i] += fx * inv_m;
-                s_.ay[i] += fy * inv_m;
-                last_forced_step_[i] = step_;
-                s_.alpha[i] += -arm * o.ft * inv_i;
+                v.ax(i) += fx * inv_m;
+                v.ay(i) += fy * inv_m;
+                v.forced(i) = step_;
+                v.alpha(i) += -arm * o.ft * inv_i;
                 w.force_x -= fx;
                 w.force_y -= fy;
                 wall_power_now_[side] += fx * w.velocity;
@@ -729,5 +756,17 @@ std::vector<ContactRecord> Simulation::contacts() const {
     }
     return out;
 }
+
+// The two state layouts (dem/state_access.hpp): the sweep's arrays, the lazy engine's records.
+template PairRecord Simulation::pair_contact(const ArraysAccess&, std::int32_t, std::int32_t,
+                                             std::int32_t, double, double, double);
+template PairRecord Simulation::pair_contact(const RecordsAccess&, std::int32_t, std::int32_t,
+                                             std::int32_t, double, double, double);
+template void Simulation::apply_pair_records(const ArraysAccess&, const std::vector<PairRecord>&,
+                                             double[5]);
+template void Simulation::apply_pair_records(const RecordsAccess&, const std::vector<PairRecord>&,
+                                             double[5]);
+template void Simulation::wall_forces(const ArraysAccess&);
+template void Simulation::wall_forces(const RecordsAccess&);
 
 } // namespace gs::dem

@@ -7,6 +7,7 @@
 #include "dem/neighbor_list.hpp"
 #include "dem/params.hpp"
 #include "dem/particles.hpp"
+#include "dem/state_access.hpp"
 
 #include <cstdint>
 #include <vector>
@@ -92,6 +93,7 @@ class Simulation {
     const DemParams& params() const { return p_; }
     const Box& box() const { return box_; }
     // Positions of disks in lazy free flight are brought up to date first (docs/dem.md).
+    // (The reference stays valid; after advance() call particles() again for the positions.)
     const Particles& particles() const {
         sync_positions();
         return s_;
@@ -101,6 +103,7 @@ class Simulation {
     const std::vector<std::int64_t>& ids() const { return id_; }
     Particles& mutable_particles() { // tests only; call reset_history() after
         sync_positions();
+        arrays_changed_ = true; // the lazy engine reads its records from them again
         return s_;
     }
     const Wall& wall(int side) const { return walls_[side]; }
@@ -156,13 +159,18 @@ class Simulation {
     void pair_forces();
     // The contact of the listed pair q = (i, k), i < k, separation (dx, dy) = x_i - x_k with
     // r2 = |dx|^2 < sigma^2: the contact law on it, its history advanced (both engines).
-    PairRecord pair_contact(std::int32_t i, std::int32_t k, std::int32_t q, double dx, double dy,
-                            double r2);
+    // Both are templates on the state layout (dem/state_access.hpp), instantiated for the two.
+    template <class Access>
+    PairRecord pair_contact(const Access& v, std::int32_t i, std::int32_t k, std::int32_t q,
+                            double dx, double dy, double r2);
     // Applies the records' forces and sums their powers and energies, in the given order.
-    void apply_pair_records(const std::vector<PairRecord>& records, double sums[5]);
+    template <class Access>
+    void apply_pair_records(const Access& v, const std::vector<PairRecord>& records,
+                            double sums[5]);
     // Adds the sums of apply_pair_records to this step's powers and spring energies.
     void add_pair_sums(const double sums[5]);
-    void wall_forces();
+    template <class Access>
+    void wall_forces(const Access& v);
     void integrate();
     void advance_walls();
     void rebuild();
@@ -189,8 +197,23 @@ class Simulation {
     void schedule(const Wake& w, std::int64_t at);
     double free_x(std::int32_t i, std::int64_t step) const;
     double free_y(std::int32_t i, std::int64_t step) const;
+    // The lazy engine keeps the state in records_ (dem/state_access.hpp).  At the end of
+    // advance() the records of the disks that were active are copied to s_ (all of them after
+    // a spatial sort): velocities, spins and AB2 history in s_ are then current, as with the
+    // sweep; the positions of free disks are filled in by sync_positions().  The records are
+    // read from s_ where it was changed from outside or restored (load_records).
     void sync_positions() const;
+    void flush_records();
+    void load_records();
+    void mark_dirty(std::int32_t i) {
+        if (!dirty_flag_[i]) {
+            dirty_flag_[i] = 1;
+            dirty_.push_back(i);
+        }
+    }
     void reset_lazy();
+    ArraysAccess arrays() { return {&s_, last_forced_step_.data()}; }
+    RecordsAccess records() { return {records_.data()}; }
 
     DemParams p_;
     Box box_;
@@ -201,9 +224,11 @@ class Simulation {
     double wall_spacing_ = 1.0;
     std::vector<std::int32_t> near_wall_; // particles that may touch a wall before the next rebuild
     std::vector<WallContact> wall_contacts_, wall_contacts_next_;
-    std::vector<double> x_build_, y_build_;
-    std::vector<std::int64_t> last_forced_step_; // last step at which a particle felt a force
-    std::vector<std::int64_t> id_;               // identity of the particle in each slot
+    // (mutable: checkpoint() fills them from the lazy engine's records)
+    mutable std::vector<double> x_build_, y_build_;
+    mutable std::vector<std::int64_t>
+        last_forced_step_;         // last step at which a particle felt a force
+    std::vector<std::int64_t> id_; // identity of the particle in each slot
     std::vector<std::vector<PairRecord>> pair_records_; // per thread, reused every step
     double cutoff_ = 0, half_skin2_ = 0;
     int threads_used_ = 1;
@@ -242,6 +267,13 @@ class Simulation {
     std::int64_t rebuild_due_ = 0; // the free disks may have moved skin/2 by this step
     std::int64_t integrated_particle_steps_ = 0;
     mutable std::int64_t synced_step_ = -1;
+    // The lazy engine's state, one record per disk (dem/state_access.hpp); the disks whose
+    // records changed since the last flush_records(), or all of them (full_flush_).
+    std::vector<DiskRecord> records_;
+    std::vector<std::uint8_t> dirty_flag_;
+    std::vector<std::int32_t> dirty_;
+    bool full_flush_ = false;
+    bool arrays_changed_ = false; // s_ was handed out for changes (mutable_particles)
     std::vector<PairRecord> lazy_records_;
     std::vector<std::vector<PairRecord>> lazy_records_t_;                 // per thread
     std::vector<std::vector<std::int32_t>> woken_t_;                      // per thread
@@ -249,6 +281,7 @@ class Simulation {
     std::vector<double> sort_scratch_double_; // spatial_sort's permutation buffers
     std::vector<std::int64_t> sort_scratch_int64_;
     std::vector<FreeState> sort_scratch_free_;
+    std::vector<DiskRecord> sort_scratch_records_;
     std::vector<std::pair<std::int32_t, std::int64_t>> pending_wakes_; // (partner, step)
 };
 
