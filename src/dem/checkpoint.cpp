@@ -27,8 +27,8 @@ std::vector<std::uint8_t> Simulation::checkpoint() const {
     sync_positions();
     if (p_.lazy_free_flight) // (the build positions change at every rebuild: not flushed)
         for (std::size_t i = 0; i < s_.size(); ++i) {
-            x_build_[i] = records_[i].xb;
-            y_build_[i] = records_[i].yb;
+            x_build_[i] = free_[i].active ? records_[i].xb : free_[i].xb;
+            y_build_[i] = free_[i].active ? records_[i].yb : free_[i].yb;
             last_forced_step_[i] = records_[i].forced;
         }
     Writer w;

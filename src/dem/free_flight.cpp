@@ -41,6 +41,16 @@ constexpr double kInflate = 1e-6;
 // Active disks ahead whose state is prefetched.
 constexpr std::size_t kPrefetch = 8;
 
+// x + l round((ref - x) / l): the image of x nearest to ref.  Nearly always x itself or one
+// box length away (the anchor of a free disk is within skin/2 of its build position in some
+// image): comparisons then, the division only for a disk that flew farther.
+inline double nearest_image(double x, double ref, double l) {
+    const double d = ref - x, half = 0.5 * l;
+    if (d <= half && d >= -half) return x;
+    if (d < 3.0 * half && d > -3.0 * half) return d > 0 ? x + l : x - l;
+    return x + l * std::nearbyint(d / l);
+}
+
 // f(i) for i in [0, n), on `threads` threads (contiguous blocks) or, for one, without an
 // OpenMP region.
 template <class F>
@@ -60,14 +70,13 @@ double Simulation::free_x(std::int32_t i, std::int64_t step) const {
     const FreeState& f = free_[i];
     const double x = f.x + static_cast<double>(step - f.step) * f.hx;
     // The image nearest to the build position: the frame in which active disks drift.
-    return x + box_.lx * std::nearbyint((f.xb - x) / box_.lx);
+    return nearest_image(x, f.xb, box_.lx);
 }
 
 double Simulation::free_y(std::int32_t i, std::int64_t step) const {
     const FreeState& f = free_[i];
-    double y = f.y + static_cast<double>(step - f.step) * f.hy;
-    if (box_.periodic_y) y += box_.ly * std::nearbyint((f.yb - y) / box_.ly);
-    return y;
+    const double y = f.y + static_cast<double>(step - f.step) * f.hy;
+    return box_.periodic_y ? nearest_image(y, f.yb, box_.ly) : y;
 }
 
 void Simulation::sync_positions() const {
@@ -178,16 +187,13 @@ void Simulation::build_full_list() {
         }
     for (std::int32_t i = 0; i < n; ++i)
         full_start_[i + 1] += full_start_[i];
-    full_j_.resize(static_cast<std::size_t>(full_start_[n]));
-    full_q_.resize(full_j_.size());
+    full_.resize(static_cast<std::size_t>(full_start_[n]));
     std::vector<std::int32_t> fill(full_start_.begin(), full_start_.end() - 1);
     for (std::int32_t i = 0; i < n; ++i)
         for (std::int32_t q = nl_.start[i]; q < nl_.start[i + 1]; ++q) {
             const std::int32_t k = nl_.j[q];
-            full_j_[fill[i]] = k;
-            full_q_[fill[i]++] = q;
-            full_j_[fill[k]] = i;
-            full_q_[fill[k]++] = q;
+            full_[fill[i]++] = {k, q};
+            full_[fill[k]++] = {i, q};
         }
 }
 
@@ -232,6 +238,8 @@ void Simulation::wake(std::int32_t i, std::int64_t step) {
     DiskRecord& r = records_[i];
     r.x = free_x(i, step);
     r.y = free_y(i, step);
+    r.xb = free_[i].xb; // (the records of free disks are not updated at a rebuild)
+    r.yb = free_[i].yb;
     // Free flight left a_n = a_{n-1} = 0 and v_{n-1} = v_n: the AB2 history of a free disk.
     r.vx_prev = r.vx;
     r.vy_prev = r.vy;
@@ -313,7 +321,7 @@ void Simulation::integrate_active() {
         free_[i].hx = hx;
         free_[i].hy = hy;
         for (std::int32_t q = full_start_[i]; q < full_start_[i + 1]; ++q) {
-            const std::int32_t j = full_j_[q];
+            const std::int32_t j = full_[q].j;
             if (free_[j].active) continue; // checked at every step while j is active
             const std::int64_t touch = predict_touch(i, j, n, r.x, r.y, free_x(j, n), free_y(j, n));
             if (touch < 0) continue;
@@ -387,53 +395,62 @@ void Simulation::integrate_active() {
 void Simulation::rebuild_lazy() {
     const auto n = static_cast<std::int32_t>(s_.size());
     const int nthreads = threads_used_;
+    // The positions, wrapped, into the arrays the search and the sort read (only the active
+    // disks' records are touched: a free disk's position is its anchor's).
     DiskRecord* rec = records_.data();
     for_each_index(nthreads, n, [&](std::int32_t i) {
-        DiskRecord& r = rec[i];
-        if (!free_[i].active) {
-            r.x = free_x(i, step_);
-            r.y = free_y(i, step_);
+        double x, y;
+        if (free_[i].active) {
+            DiskRecord& r = rec[i];
+            r.x = wrap(r.x, box_.lx);
+            if (box_.periodic_y) r.y = wrap(r.y + 0.5 * box_.ly, box_.ly) - 0.5 * box_.ly;
+            x = r.x;
+            y = r.y;
+        } else {
+            x = wrap(free_x(i, step_), box_.lx);
+            y = free_y(i, step_);
+            if (box_.periodic_y) y = wrap(y + 0.5 * box_.ly, box_.ly) - 0.5 * box_.ly;
         }
-        r.x = wrap(r.x, box_.lx);
-        if (box_.periodic_y) r.y = wrap(r.y + 0.5 * box_.ly, box_.ly) - 0.5 * box_.ly;
-        s_.x[i] = r.x; // (the search and the sort read the positions as arrays)
-        s_.y[i] = r.y;
+        s_.x[i] = x;
+        s_.y[i] = y;
     });
     // Sorted at the first build too: random insertion leaves neighbours far apart in memory.
     if (static_cast<std::int64_t>(n) >= p_.neighbor.sort_min_particles &&
         rebuilds_ % p_.neighbor.sort_interval == 0)
         spatial_sort();
     rec = records_.data();
-    for_each_index(nthreads, n, [&](std::int32_t i) {
-        free_[i].xb = rec[i].xb = s_.x[i];
-        free_[i].yb = rec[i].yb = s_.y[i];
-    });
     nl_.build(s_.x, s_.y, box_, cutoff_, nthreads);
     touching_prev_.clear();
     for (std::size_t q = 0; q < nl_.pairs(); ++q)
         if (nl_.touching[q]) touching_prev_.push_back(static_cast<std::int32_t>(q));
-    near_wall_.clear();
-    if (p_.wall.enabled) {
-        const double reach = 0.5 * (p_.system.diameter + p_.wall.disk_diameter) + p_.neighbor.skin;
-        for (std::int32_t i = 0; i < n; ++i)
-            if (std::fabs(s_.y[i]) > 0.5 * box_.ly - reach) near_wall_.push_back(i);
-    }
     build_full_list();
+    // One pass: the build positions (a free disk's record takes its own when it wakes), the
+    // active list, the disks near a wall row, and the next rebuild, before any free disk
+    // can have moved skin/2.
+    near_wall_.clear();
     active_list_.clear();
-    for (std::int32_t i = 0; i < n; ++i)
-        if (free_[i].active) active_list_.push_back(i);
-    // The next rebuild: before any free disk can have moved skin/2.
-    rebuild_due_ = step_ + kMaxInterval;
+    const double wall_reach = 0.5 * (p_.system.diameter + p_.wall.disk_diameter) + p_.neighbor.skin;
     const double half_skin = std::sqrt(half_skin2_) * (1.0 - 1e-9);
-    for (std::int32_t i = 0; i < n; ++i)
-        if (!free_[i].active) {
-            const double speed = std::sqrt(free_[i].hx * free_[i].hx + free_[i].hy * free_[i].hy);
+    rebuild_due_ = step_ + kMaxInterval;
+    for (std::int32_t i = 0; i < n; ++i) {
+        FreeState& f = free_[i];
+        f.xb = s_.x[i];
+        f.yb = s_.y[i];
+        if (p_.wall.enabled && std::fabs(f.yb) > 0.5 * box_.ly - wall_reach)
+            near_wall_.push_back(i);
+        if (f.active) {
+            rec[i].xb = f.xb;
+            rec[i].yb = f.yb;
+            active_list_.push_back(i);
+        } else {
+            const double speed = std::sqrt(f.hx * f.hx + f.hy * f.hy);
             if (speed > 0) {
                 const double k = std::floor(half_skin / speed);
                 if (k < static_cast<double>(rebuild_due_ - step_))
                     rebuild_due_ = step_ + static_cast<std::int64_t>(k);
             }
         }
+    }
     rebuild_due_ = std::max(rebuild_due_, step_ + 1);
     for (auto& bucket : calendar_)
         bucket.clear();
@@ -525,11 +542,11 @@ void Simulation::pair_forces_active() {
                 const std::int32_t later = active_list_[slot + kPrefetch];
                 __builtin_prefetch(&rs[later]);
                 __builtin_prefetch(&full_start_[later]);
-                __builtin_prefetch(&full_j_[full_start_[active_list_[slot + kPrefetch / 2]]]);
+                __builtin_prefetch(&full_[full_start_[active_list_[slot + kPrefetch / 2]]]);
             }
             const double xa = rs[a].x, ya = rs[a].y;
             for (std::int32_t f = full_start_[a]; f < full_start_[a + 1]; ++f) {
-                const std::int32_t b = full_j_[f];
+                const std::int32_t b = full_[f].j;
                 const bool b_active = free_[b].active != 0;
                 if (b_active && b < a) continue; // evaluated from b
                 const double xb = b_active ? rs[b].x : free_x(b, step);
@@ -548,7 +565,7 @@ void Simulation::pair_forces_active() {
                     else if (dy < -half_ly)
                         dy += ly;
                 }
-                const std::int32_t q = full_q_[f];
+                const std::int32_t q = full_[f].q;
                 const double r2 = dx * dx + dy * dy;
                 if (r2 >= d2) continue; // (a pair that stopped touching is reset below)
                 if (!b_active) woken.push_back(b);

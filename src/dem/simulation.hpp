@@ -261,7 +261,12 @@ class Simulation {
     std::vector<FreeState> free_;
     std::vector<std::int32_t> touching_prev_; // half-list slots touching at the last pass
     std::vector<std::uint8_t> active_status_; // integrate_active's per-slot marks
-    std::vector<std::int32_t> full_start_, full_j_, full_q_; // both directions, half-list slot
+    // The full neighbour list (both directions): partner and the pair's half-list slot.
+    struct FullEntry {
+        std::int32_t j, q;
+    };
+    std::vector<std::int32_t> full_start_;
+    std::vector<FullEntry> full_;
     std::vector<std::vector<Wake>> calendar_; // bucket k: wakes due at step calendar_base_ + k
     std::int64_t calendar_base_ = 0;
     std::int64_t rebuild_due_ = 0; // the free disks may have moved skin/2 by this step
