@@ -543,6 +543,13 @@ void Simulation::pair_forces_active() {
                 __builtin_prefetch(&rs[later]);
                 __builtin_prefetch(&full_start_[later]);
                 __builtin_prefetch(&full_[full_start_[active_list_[slot + kPrefetch / 2]]]);
+                // (Three stages: the row's start, the row, then the partners' state.)
+                const std::int32_t soon = active_list_[slot + kPrefetch / 4];
+                for (std::int32_t f = full_start_[soon]; f < full_start_[soon + 1]; ++f) {
+                    const std::int32_t b = full_[f].j;
+                    __builtin_prefetch(&free_[b]);
+                    __builtin_prefetch(&rs[b]);
+                }
             }
             const double xa = rs[a].x, ya = rs[a].y;
             for (std::int32_t f = full_start_[a]; f < full_start_[a + 1]; ++f) {
