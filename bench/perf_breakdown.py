@@ -8,10 +8,11 @@ PARTS = [
      r"integrate_active|integrate\b|advance_lazy|merge_woken|wake\b|prefetch_state"),
     ("neighbour rebuild (cell list, Verlet list, touch predictions, sorting)",
      r"NeighborList::build|rebuild|build_full_list|predict_touch|spatial_sort|schedule|introsort|__memmove|__memset"),
-    ("contact forces (pairs)", r"pair_forces|linear_spring_dashpot"),
+    ("contact forces (pairs)",
+     r"pair_forces|pair_contact|apply_pair_records|add_pair_sums|compute_forces|linear_spring_dashpot"),
     ("walls", r"wall_forces"),
     ("output (fields, CSV, checkpoints, syncing positions)",
-     r"fields::|Csv|csv|frame_blob|checkpoint|sync_positions|health_problem|fmt::|fnv|write|contacts\b|kinetic_energy"),
+     r"fields::|Csv|csv|frame_blob|checkpoint|sync_positions|flush_records|load_records|health_problem|fmt::|fnv|write|contacts\b|kinetic_energy"),
     ("kernel (page faults, system calls)", r"\[k\]"),
 ]
 

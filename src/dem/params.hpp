@@ -56,10 +56,10 @@ struct DemParams {
     std::uint64_t seed = 1;
     int threads = 1;
     // Smaller systems run on one thread whatever `threads` says (docs/dem.md: the parallel
-    // step only pays off from some 1e4 particles (sweep) or 1e5 (lazy) on this kind of
+    // step only pays off from some 2e4 particles (sweep) or 5e5 (lazy) on this kind of
     // machine).  -1: that default for the engine.
     std::int64_t parallel_min_particles = -1;
-    static constexpr std::int64_t kParallelMinSweep = 20000, kParallelMinLazy = 100000;
+    static constexpr std::int64_t kParallelMinSweep = 20000, kParallelMinLazy = 500000;
     // Free flight (docs/dem.md, "Lazy free flight"): true advances a disk that feels no force
     // analytically, x = x_a + k dx, and integrates only the disks near a contact step by step;
     // false sweeps every disk every step (the reference path).  Both are the same AB2 scheme;
