@@ -92,20 +92,10 @@ void Simulation::sync_positions() const {
 
 void Simulation::flush_records() {
     auto copy = [&](std::int32_t i) {
-        const DiskRecord& r = records_[i];
-        s_.x[i] = r.x; // (a free disk's position is filled in by sync_positions)
-        s_.y[i] = r.y;
-        s_.vx[i] = r.vx;
-        s_.vy[i] = r.vy;
-        s_.omega[i] = r.omega;
-        s_.vx_prev[i] = r.vx_prev;
-        s_.vy_prev[i] = r.vy_prev;
-        s_.ax_prev[i] = r.ax_prev;
-        s_.ay_prev[i] = r.ay_prev;
-        s_.alpha_prev[i] = r.alpha_prev;
-        s_.ax[i] = r.ax;
-        s_.ay[i] = r.ay;
-        s_.alpha[i] = r.alpha;
+        DiskRecord& r = records_[i];
+        // (A free disk's position is filled in by sync_positions.)
+        for_each_shared_field(r, s_, static_cast<std::size_t>(i),
+                              [](const double& rec, double& arr) { arr = rec; });
         x_build_[i] = r.xb;
         y_build_[i] = r.yb;
         last_forced_step_[i] = r.forced;
@@ -135,19 +125,7 @@ void Simulation::load_records() {
     records_.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
         DiskRecord& r = records_[i];
-        r.x = s_.x[i];
-        r.y = s_.y[i];
-        r.vx = s_.vx[i];
-        r.vy = s_.vy[i];
-        r.omega = s_.omega[i];
-        r.ax = s_.ax[i];
-        r.ay = s_.ay[i];
-        r.alpha = s_.alpha[i];
-        r.vx_prev = s_.vx_prev[i];
-        r.vy_prev = s_.vy_prev[i];
-        r.ax_prev = s_.ax_prev[i];
-        r.ay_prev = s_.ay_prev[i];
-        r.alpha_prev = s_.alpha_prev[i];
+        for_each_shared_field(r, s_, i, [](double& rec, const double& arr) { rec = arr; });
         if (fresh) { // (else the records' own build positions and forced steps stand)
             r.xb = i < x_build_.size() ? x_build_[i] : s_.x[i];
             r.yb = i < y_build_.size() ? y_build_[i] : s_.y[i];

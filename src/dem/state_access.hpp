@@ -24,6 +24,24 @@ struct alignas(64) DiskRecord {
 };
 static_assert(sizeof(DiskRecord) == 128, "two cache lines");
 
+// The 13 numbers a record shares with the arrays, pairwise: f(record's, arrays' element i).
+template <class F>
+void for_each_shared_field(DiskRecord& r, Particles& s, std::size_t i, F&& f) {
+    f(r.x, s.x[i]);
+    f(r.y, s.y[i]);
+    f(r.vx, s.vx[i]);
+    f(r.vy, s.vy[i]);
+    f(r.omega, s.omega[i]);
+    f(r.ax, s.ax[i]);
+    f(r.ay, s.ay[i]);
+    f(r.alpha, s.alpha[i]);
+    f(r.vx_prev, s.vx_prev[i]);
+    f(r.vy_prev, s.vy_prev[i]);
+    f(r.ax_prev, s.ax_prev[i]);
+    f(r.ay_prev, s.ay_prev[i]);
+    f(r.alpha_prev, s.alpha_prev[i]);
+}
+
 // Accessors: v.x(i) etc. are references into the layout.
 struct ArraysAccess {
     Particles* s;
