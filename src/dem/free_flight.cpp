@@ -347,8 +347,9 @@ void Simulation::integrate_active() {
         }
         return update(i);
     };
-    if (threads_used_ > 1) {
-#pragma omp parallel for schedule(static) reduction(|| : exceeded) num_threads(threads_used_)
+    const int step_threads = n_active >= p_.parallel_min_active ? threads_used_ : 1;
+    if (step_threads > 1) {
+#pragma omp parallel for schedule(static) reduction(|| : exceeded) num_threads(step_threads)
         for (std::int64_t slot = 0; slot < n_active; ++slot)
             exceeded = phase1(slot) || exceeded;
     } else { // (no OpenMP region: entering one costs microseconds, a step here a few)
@@ -501,12 +502,12 @@ void Simulation::pair_forces_active() {
     // Phase 1 (parallel over the active disks): distance checks and the contact law.  Each
     // pair is evaluated by one disk only (the active one, or the lower index of two active
     // ones), so its history is written by one thread; forces go to per-thread records.
-    const int nthreads = threads_used_;
-    if (static_cast<int>(lazy_records_t_.size()) != nthreads) {
-        lazy_records_t_.assign(static_cast<std::size_t>(nthreads), {});
-        woken_t_.assign(static_cast<std::size_t>(nthreads), {});
-    }
     const auto n_active = static_cast<std::int64_t>(active_list_.size());
+    const int nthreads = n_active >= p_.parallel_min_active ? threads_used_ : 1;
+    if (static_cast<int>(lazy_records_t_.size()) < nthreads) {
+        lazy_records_t_.resize(static_cast<std::size_t>(nthreads));
+        woken_t_.resize(static_cast<std::size_t>(nthreads));
+    }
     for (int t = 0; t < nthreads; ++t) {
         lazy_records_t_[static_cast<std::size_t>(t)].clear();
         woken_t_[static_cast<std::size_t>(t)].clear();

@@ -60,6 +60,11 @@ struct DemParams {
     // machine).  -1: that default for the engine.
     std::int64_t parallel_min_particles = -1;
     static constexpr std::int64_t kParallelMinSweep = 20000, kParallelMinLazy = 500000;
+    // The lazy engine's per-step passes (AB2 of the active disks, their contact pass) use the
+    // threads only while at least this many disks are active: below, a step is less work
+    // than the OpenMP regions cost; its rebuilds use them from parallel_min_particles on.
+    // (Not a configuration key: tests set 0 to exercise the parallel passes.)
+    std::int64_t parallel_min_active = 8192;
     // Free flight (docs/dem.md, "Lazy free flight"): true advances a disk that feels no force
     // analytically, x = x_a + k dx, and integrates only the disks near a contact step by step;
     // false sweeps every disk every step (the reference path).  Both are the same AB2 scheme;

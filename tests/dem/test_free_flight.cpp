@@ -129,7 +129,8 @@ TEST(FreeFlight, CheckpointOfALazyRunRestoresBitIdentically) {
 }
 
 TEST(FreeFlight, ThreadCountDoesNotChangeTheBits) {
-    // Two threads share the active disks' update and contact pass; quiet disks go free in
+    // Two threads share the active disks' update and contact pass (b: at every step; c: only
+    // while many disks are active, the default) and the rebuilds; quiet disks go free in
     // list order on one thread, and forces are applied in pair order: the same bits.
     auto p = paper(true, 7);
     p.system.n_particles = 3000;
@@ -137,12 +138,18 @@ TEST(FreeFlight, ThreadCountDoesNotChangeTheBits) {
     p.parallel_min_particles = 0;
     auto p2 = p;
     p2.threads = 2;
-    dem::Simulation a(p), b(p2);
+    p2.parallel_min_active = 0;
+    auto p3 = p;
+    p3.threads = 2;
+    dem::Simulation a(p), b(p2), c(p3);
     ASSERT_EQ(b.threads_used(), 2);
-    a.advance(4000);
-    b.advance(4000);
+    ASSERT_EQ(c.threads_used(), 2);
+    for (auto* s : {&a, &b, &c})
+        s->advance(4000);
     ASSERT_GT(a.contacts().size(), 0u);
-    EXPECT_EQ(max_deviation(a, b), 0.0);
-    EXPECT_EQ(a.energetics().dissipated(), b.energetics().dissipated());
-    EXPECT_EQ(a.integrated_particle_steps(), b.integrated_particle_steps());
+    for (const auto* s : {&b, &c}) {
+        EXPECT_EQ(max_deviation(a, *s), 0.0);
+        EXPECT_EQ(a.energetics().dissipated(), s->energetics().dissipated());
+        EXPECT_EQ(a.integrated_particle_steps(), s->integrated_particle_steps());
+    }
 }
