@@ -165,20 +165,26 @@ void NeighborList::build(const std::vector<double>& x, const std::vector<double>
     nft.assign(m, 0.0);
     ntouch.assign(m, 0);
     if (start.size() == static_cast<std::size_t>(n) + 1) {
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
-        for (std::int32_t i = 0; i < n; ++i) {
-            std::int32_t a = start[i], ae = start[i + 1];
-            for (std::int32_t b = new_start_[i]; b < new_start_[i + 1] && a < ae; ++b) {
-                while (a < ae && j[a] < new_j_[b])
-                    ++a;
-                if (a < ae && j[a] == new_j_[b]) {
+        // Only a touching pair's history is ever read again (a pair that separates has its
+        // stretch reset, and the rest is rewritten at its next touch), so only those are
+        // carried: found by a scan of the flags, each one's row by bisection of the old
+        // starts, its slot in the new row by a short search.  (Merging every row cost more
+        // than the rest of the build: a branchy pass over all N rows.)
+        const std::size_t m_old = j.size();
+        for (std::size_t a = 0; a < m_old; ++a) {
+            if (!touching[a]) continue;
+            const auto slot = static_cast<std::int32_t>(a);
+            const auto i = static_cast<std::int32_t>(
+                std::upper_bound(start.begin(), start.end(), slot) - start.begin() - 1);
+            for (std::int32_t b = new_start_[i]; b < new_start_[i + 1]; ++b)
+                if (new_j_[b] == j[a]) {
                     nst[b] = stretch[a];
                     nct[b] = ct_prev[a];
                     ntouch[b] = touching[a];
                     nfn[b] = fn[a];
                     nft[b] = ft[a];
+                    break;
                 }
-            }
         }
     }
     start.swap(new_start_);
