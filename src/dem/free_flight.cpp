@@ -528,6 +528,8 @@ void Simulation::pair_forces_active() {
                     const std::int32_t b = full_[f].j;
                     __builtin_prefetch(&free_[b]);
                     __builtin_prefetch(&rs[b]);
+                    __builtin_prefetch(&nl_.touching[full_[f].q]);
+                    __builtin_prefetch(&nl_.stretch[full_[f].q]);
                 }
             }
             const double xa = rs[a].x, ya = rs[a].y;
