@@ -81,13 +81,24 @@ void NeighborList::build(const std::vector<double>& x, const std::vector<double>
                         if (!box.periodic_y) continue;
                         yy += yy < 0 ? ncy : -ncy;
                     }
+                    const int row = yy * ncx;
+                    if (cx > 0 && cx < ncx - 1) {
+                        // The row's three cells are consecutive: one range of items (fewer
+                        // loop exits to mispredict; the row is sorted below anyway).
+                        for (int q = cell_start_[row + cx - 1]; q < cell_start_[row + cx + 2];
+                             ++q) {
+                            const std::int32_t k = cell_items_[q];
+                            if (k > i) consider(i, k);
+                        }
+                        continue;
+                    }
                     for (int ox = -1; ox <= 1; ++ox) {
                         int xx = cx + ox;
                         if (xx < 0)
                             xx += ncx;
                         else if (xx >= ncx)
                             xx -= ncx;
-                        const int cc = yy * ncx + xx;
+                        const int cc = row + xx;
                         for (int q = cell_start_[cc]; q < cell_start_[cc + 1]; ++q) {
                             const std::int32_t k = cell_items_[q];
                             if (k > i) consider(i, k);
