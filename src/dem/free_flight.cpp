@@ -20,6 +20,7 @@
 // (1e-16 relative), which tests/dem/test_free_flight.cpp bounds.
 #include "dem/simulation.hpp"
 
+#include "core/huge_pages.hpp"
 #include "dem/periodic.hpp"
 
 #include <omp.h>
@@ -122,6 +123,7 @@ void Simulation::flush_records() {
 void Simulation::load_records() {
     const std::size_t n = s_.size();
     const bool fresh = records_.size() != n;
+    core::reserve_huge_pages(records_, n); // (read at scattered indices)
     records_.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
         DiskRecord& r = records_[i];
@@ -142,6 +144,7 @@ void Simulation::reset_lazy() {
     FreeState active{};
     active.step = step_;
     active.active = 1;
+    core::reserve_huge_pages(free_, n);
     free_.assign(n, active);
     active_list_.resize(n);
     for (std::size_t i = 0; i < n; ++i)
@@ -165,7 +168,9 @@ void Simulation::build_full_list() {
         }
     for (std::int32_t i = 0; i < n; ++i)
         full_start_[i + 1] += full_start_[i];
-    full_.resize(static_cast<std::size_t>(full_start_[n]));
+    const auto m = static_cast<std::size_t>(full_start_[n]);
+    if (full_.capacity() < m) core::reserve_huge_pages(full_, m + m / 4);
+    full_.resize(m);
     std::vector<std::int32_t> fill(full_start_.begin(), full_start_.end() - 1);
     for (std::int32_t i = 0; i < n; ++i)
         for (std::int32_t q = nl_.start[i]; q < nl_.start[i + 1]; ++q) {

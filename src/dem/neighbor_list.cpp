@@ -1,5 +1,7 @@
 #include "dem/neighbor_list.hpp"
 
+#include "core/huge_pages.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -170,6 +172,11 @@ void NeighborList::build(const std::vector<double>& x, const std::vector<double>
     auto& nfn = new_fn_;
     auto& nft = new_ft_;
     auto& ntouch = new_touching_;
+    // (The history is read at scattered slots in the contact pass: huge pages, with room to
+    // grow so that the buffers are not reallocated at every rebuild.)
+    for (auto* v : {&nst, &nct, &nfn, &nft})
+        if (v->capacity() < m) core::reserve_huge_pages(*v, m + m / 4);
+    if (ntouch.capacity() < m) core::reserve_huge_pages(ntouch, m + m / 4);
     nst.assign(m, 0.0);
     nct.assign(m, 0.0);
     nfn.assign(m, 0.0);

@@ -1,5 +1,6 @@
 #include "dem/simulation.hpp"
 
+#include "core/huge_pages.hpp"
 #include "dem/periodic.hpp"
 
 #include "dem/rng.hpp"
@@ -281,6 +282,7 @@ void Simulation::spatial_sort() {
             tmp = &sort_scratch_records_;
         else
             tmp = &sort_scratch_free_;
+        core::reserve_huge_pages(*tmp, v.size());
         tmp->resize(v.size());
         for (std::int32_t k = 0; k < n; ++k)
             (*tmp)[k] = v[perm[k]];
