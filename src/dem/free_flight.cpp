@@ -379,44 +379,16 @@ void Simulation::integrate_active() {
 void Simulation::rebuild_lazy() {
     const auto n = static_cast<std::int32_t>(s_.size());
     const int nthreads = threads_used_;
-    // The positions, wrapped, into the arrays the search and the sort read (only the active
-    // disks' records are touched: a free disk's position is its anchor's).
-    DiskRecord* rec = records_.data();
-    for_each_index(nthreads, n, [&](std::int32_t i) {
-        double x, y;
-        if (free_[i].active) {
-            DiskRecord& r = rec[i];
-            r.x = wrap(r.x, box_.lx);
-            if (box_.periodic_y) r.y = wrap(r.y + 0.5 * box_.ly, box_.ly) - 0.5 * box_.ly;
-            x = r.x;
-            y = r.y;
-        } else {
-            x = wrap(free_x(i, step_), box_.lx);
-            y = free_y(i, step_);
-            if (box_.periodic_y) y = wrap(y + 0.5 * box_.ly, box_.ly) - 0.5 * box_.ly;
-        }
-        s_.x[i] = x;
-        s_.y[i] = y;
-    });
-    // Sorted at the first build too: random insertion leaves neighbours far apart in memory.
-    if (static_cast<std::int64_t>(n) >= p_.neighbor.sort_min_particles &&
-        rebuilds_ % p_.neighbor.sort_interval == 0)
-        spatial_sort();
-    rec = records_.data();
-    nl_.build(s_.x, s_.y, box_, cutoff_, nthreads);
-    touching_prev_.clear();
-    for (std::size_t q = 0; q < nl_.pairs(); ++q)
-        if (nl_.touching[q]) touching_prev_.push_back(static_cast<std::int32_t>(q));
-    build_full_list();
-    // One pass: the build positions (a free disk's record takes its own when it wakes), the
+    // Per disk: the build positions (a free disk's record takes its own when it wakes), the
     // active list, the disks near a wall row, and the next rebuild, before any free disk
     // can have moved skin/2.
+    DiskRecord* rec = records_.data();
     near_wall_.clear();
     active_list_.clear();
     const double wall_reach = 0.5 * (p_.system.diameter + p_.wall.disk_diameter) + p_.neighbor.skin;
     const double half_skin = std::sqrt(half_skin2_) * (1.0 - 1e-9);
     rebuild_due_ = step_ + kMaxInterval;
-    for (std::int32_t i = 0; i < n; ++i) {
+    auto take_build_position = [&](std::int32_t i) {
         FreeState& f = free_[i];
         f.xb = s_.x[i];
         f.yb = s_.y[i];
@@ -434,7 +406,41 @@ void Simulation::rebuild_lazy() {
                     rebuild_due_ = step_ + static_cast<std::int64_t>(k);
             }
         }
+    };
+    // Sorted at the first build too: random insertion leaves neighbours far apart in memory.
+    const bool sort_now = static_cast<std::int64_t>(n) >= p_.neighbor.sort_min_particles &&
+                          rebuilds_ % p_.neighbor.sort_interval == 0;
+    // The positions, wrapped, into the arrays the search and the sort read (only the active
+    // disks' records are touched: a free disk's position is its anchor's), and, unless the
+    // disks are about to be renumbered, the rest in the same pass over the disks.
+    for (std::int32_t i = 0; i < n; ++i) {
+        double x, y;
+        if (free_[i].active) {
+            DiskRecord& r = rec[i];
+            r.x = wrap(r.x, box_.lx);
+            if (box_.periodic_y) r.y = wrap(r.y + 0.5 * box_.ly, box_.ly) - 0.5 * box_.ly;
+            x = r.x;
+            y = r.y;
+        } else {
+            x = wrap(free_x(i, step_), box_.lx);
+            y = free_y(i, step_);
+            if (box_.periodic_y) y = wrap(y + 0.5 * box_.ly, box_.ly) - 0.5 * box_.ly;
+        }
+        s_.x[i] = x;
+        s_.y[i] = y;
+        if (!sort_now) take_build_position(i);
     }
+    if (sort_now) {
+        spatial_sort();
+        rec = records_.data();
+        for (std::int32_t i = 0; i < n; ++i)
+            take_build_position(i);
+    }
+    nl_.build(s_.x, s_.y, box_, cutoff_, nthreads);
+    touching_prev_.clear();
+    for (std::size_t q = 0; q < nl_.pairs(); ++q)
+        if (nl_.touching[q]) touching_prev_.push_back(static_cast<std::int32_t>(q));
+    build_full_list();
     rebuild_due_ = std::max(rebuild_due_, step_ + 1);
     for (auto& bucket : calendar_)
         bucket.clear();
