@@ -158,7 +158,7 @@ void Simulation::reset_lazy() {
         r.forced = step_; // every disk takes the full AB2 path for the first steps
 }
 
-void Simulation::build_full_list() {
+void Simulation::build_full_list(std::vector<std::pair<Wake, std::int64_t>>* predictions) {
     const auto n = static_cast<std::int32_t>(s_.size());
     full_start_.assign(static_cast<std::size_t>(n) + 1, 0);
     for (std::int32_t i = 0; i < n; ++i)
@@ -171,13 +171,23 @@ void Simulation::build_full_list() {
     const auto m = static_cast<std::size_t>(full_start_[n]);
     if (full_.capacity() < m) core::reserve_huge_pages(full_, m + m / 4);
     full_.resize(m);
-    std::vector<std::int32_t> fill(full_start_.begin(), full_start_.end() - 1);
-    for (std::int32_t i = 0; i < n; ++i)
+    auto& fill = full_fill_; // (reused: a fresh array of N costs page faults at every build)
+    fill.assign(full_start_.begin(), full_start_.end() - 1);
+    for (std::int32_t i = 0; i < n; ++i) {
+        // In the same pass: when may each pair of free disks touch?
+        const bool i_free = predictions != nullptr && !free_[i].active;
         for (std::int32_t q = nl_.start[i]; q < nl_.start[i + 1]; ++q) {
             const std::int32_t k = nl_.j[q];
             full_[fill[i]++] = {k, q};
             full_[fill[k]++] = {i, q};
+            if (!i_free || free_[k].active) continue;
+            const std::int64_t touch =
+                predict_touch(i, k, step_, s_.x[i], s_.y[i], s_.x[k], s_.y[k]);
+            if (touch < 0) continue;
+            predictions->push_back({{i, k, free_[i].generation, free_[k].generation},
+                                    std::max(step_, touch - kWakeMargin)});
         }
+    }
 }
 
 std::int64_t Simulation::predict_touch(std::int32_t i, std::int32_t j, std::int64_t step, double xi,
@@ -440,45 +450,16 @@ void Simulation::rebuild_lazy() {
     touching_prev_.clear();
     for (std::size_t q = 0; q < nl_.pairs(); ++q)
         if (nl_.touching[q]) touching_prev_.push_back(static_cast<std::int32_t>(q));
-    build_full_list();
-    rebuild_due_ = std::max(rebuild_due_, step_ + 1);
+    rebuild_due_ = std::max(rebuild_due_, step_ + 1); // (the predictions' horizon)
+    predicted_.clear();
+    build_full_list(&predicted_);
     for (auto& bucket : calendar_)
         bucket.clear();
     calendar_.resize(static_cast<std::size_t>(rebuild_due_ - step_ + 1));
     calendar_base_ = step_;
-    // Every pair of free disks: when may it touch?  (Blocks of disks on the threads, the
-    // wakes scheduled in disk order afterwards: the same calendar for any thread count.)
-    auto predict_rows = [&](std::int32_t i0, std::int32_t i1,
-                            std::vector<std::pair<Wake, std::int64_t>>& out) {
-        for (std::int32_t i = i0; i < i1; ++i) {
-            if (free_[i].active) continue;
-            for (std::int32_t q = nl_.start[i]; q < nl_.start[i + 1]; ++q) {
-                const std::int32_t k = nl_.j[q];
-                if (free_[k].active) continue;
-                const std::int64_t touch =
-                    predict_touch(i, k, step_, s_.x[i], s_.y[i], s_.x[k], s_.y[k]);
-                if (touch < 0) continue;
-                out.push_back({{i, k, free_[i].generation, free_[k].generation},
-                               std::max(step_, touch - kWakeMargin)});
-            }
-        }
-    };
-    if (static_cast<int>(predicted_t_.size()) < nthreads)
-        predicted_t_.resize(static_cast<std::size_t>(nthreads));
-    for (auto& v : predicted_t_)
-        v.clear();
-    if (nthreads > 1) {
-#pragma omp parallel for schedule(static, 1) num_threads(nthreads)
-        for (int t = 0; t < nthreads; ++t)
-            predict_rows(static_cast<std::int32_t>(std::int64_t{n} * t / nthreads),
-                         static_cast<std::int32_t>(std::int64_t{n} * (t + 1) / nthreads),
-                         predicted_t_[static_cast<std::size_t>(t)]);
-    } else {
-        predict_rows(0, n, predicted_t_[0]);
-    }
-    for (const auto& part : predicted_t_)
-        for (const auto& [w, at] : part)
-            schedule(w, at);
+    // The wakes predicted for pairs of free disks, in disk order (by build_full_list).
+    for (const auto& [w, at] : predicted_)
+        schedule(w, at);
     synced_step_ = step_;
     ++rebuilds_;
 }

@@ -187,7 +187,9 @@ class Simulation {
     void integrate_active();
     void pair_forces_active();
     void rebuild_lazy();
-    void build_full_list();
+    // The full neighbour list from the half list; with `predictions`, also the wakes of every
+    // listed pair of free disks that may touch before the next rebuild, in disk order.
+    void build_full_list(std::vector<std::pair<Wake, std::int64_t>>* predictions = nullptr);
     void wake(std::int32_t i, std::int64_t step);
     void merge_woken(std::size_t first);
     void prefetch_state(std::int32_t i) const;
@@ -280,10 +282,11 @@ class Simulation {
     bool full_flush_ = false;
     bool arrays_changed_ = false; // s_ was handed out for changes (mutable_particles)
     std::vector<PairRecord> lazy_records_;
-    std::vector<std::vector<PairRecord>> lazy_records_t_;                 // per thread
-    std::vector<std::vector<std::int32_t>> woken_t_;                      // per thread
-    std::vector<std::vector<std::pair<Wake, std::int64_t>>> predicted_t_; // per thread
-    std::vector<double> sort_scratch_double_; // spatial_sort's permutation buffers
+    std::vector<std::vector<PairRecord>> lazy_records_t_;  // per thread
+    std::vector<std::vector<std::int32_t>> woken_t_;       // per thread
+    std::vector<std::pair<Wake, std::int64_t>> predicted_; // a rebuild's predicted wakes
+    std::vector<std::int32_t> full_fill_;                  // build_full_list's cursors
+    std::vector<double> sort_scratch_double_;              // spatial_sort's permutation buffers
     std::vector<std::int64_t> sort_scratch_int64_;
     std::vector<FreeState> sort_scratch_free_;
     std::vector<DiskRecord> sort_scratch_records_;
