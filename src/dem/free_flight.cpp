@@ -577,9 +577,21 @@ void Simulation::pair_forces_active() {
     for (const std::int32_t b : woken_)
         wake(b, step);
     merge_woken(before);
-    // Forces applied in pair-slot order: the sweep's order.
-    std::sort(rec.begin(), rec.end(),
-              [](const PairRecord& u, const PairRecord& v) { return u.q < v.q; });
+    // Forces applied in pair-slot order: the sweep's order.  The records come nearly in that
+    // order (active disks ascending; only a pair listed under a lower free partner is early),
+    // so an insertion sort, linear in practice, and a full sort where it is not.
+    const auto by_slot = [](const PairRecord& u, const PairRecord& v) { return u.q < v.q; };
+    std::size_t moves = 0;
+    for (std::size_t a = 1; a < rec.size() && moves <= 8 * rec.size(); ++a) {
+        if (!by_slot(rec[a], rec[a - 1])) continue;
+        const PairRecord x = rec[a];
+        std::size_t b = a;
+        for (; b > 0 && by_slot(x, rec[b - 1]); --b)
+            rec[b] = rec[b - 1];
+        rec[b] = x;
+        moves += a - b;
+    }
+    if (moves > 8 * rec.size()) std::sort(rec.begin(), rec.end(), by_slot);
     // Pairs that touched at the last pass and do not now have separated: their history is
     // reset, as the sweep does (without reading a flag for every listed pair).
     std::size_t r = 0;
