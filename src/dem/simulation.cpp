@@ -47,8 +47,9 @@ void Simulation::setup() {
     // arrays between the cores' caches (measured: 2 threads 2.7x slower than 1 at N = 5000,
     // 1.9x faster at N = 50000), so small systems run on one thread.
     // The lazy engine's step is the few active disks, in one record each (memory latency,
-    // not bandwidth): two threads pay off only for the largest systems (measured in two
-    // series: 1.2-1.3x slower at 5e4, 1.1-1.2x slower at 2e5, 1.0-1.1x faster at 1e6).
+    // not bandwidth): two threads measured no faster up to 1e6 disks (1.04-1.07x slower at
+    // 5e3-5e4, equal at 2e5, 0.95-1.06x at 1e6 over two series), so the default threshold
+    // (kParallelMinLazy) lies beyond.
     const std::int64_t parallel_min = p_.parallel_min_particles >= 0 ? p_.parallel_min_particles
                                       : p_.lazy_free_flight          ? DemParams::kParallelMinLazy
                                                                      : DemParams::kParallelMinSweep;
