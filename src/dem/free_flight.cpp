@@ -52,19 +52,6 @@ inline double nearest_image(double x, double ref, double l) {
     return x + l * std::nearbyint(d / l);
 }
 
-// f(i) for i in [0, n), on `threads` threads (contiguous blocks) or, for one, without an
-// OpenMP region.
-template <class F>
-void for_each_index(int threads, std::int32_t n, F&& f) {
-    if (threads > 1) {
-#pragma omp parallel for schedule(static) num_threads(threads)
-        for (std::int32_t i = 0; i < n; ++i)
-            f(i);
-    } else {
-        for (std::int32_t i = 0; i < n; ++i)
-            f(i);
-    }
-}
 } // namespace
 
 double Simulation::free_x(std::int32_t i, std::int64_t step) const {
