@@ -83,33 +83,34 @@ void NeighborList::build(const std::vector<double>& x, const std::vector<double>
                         if (!box.periodic_y) continue;
                         yy += yy < 0 ? ncy : -ncy;
                     }
+                    // The row's three cells as item ranges: one range away from the x seam
+                    // (the cells are consecutive; fewer loop exits to mispredict).
                     const int row = yy * ncx;
+                    int lo[3], hi[3], ranges = 0;
                     if (cx > 0 && cx < ncx - 1) {
-                        // The row's three cells are consecutive: one range of items (fewer
-                        // loop exits to mispredict; the row is sorted below anyway).
-                        for (int q = cell_start_[row + cx - 1]; q < cell_start_[row + cx + 2];
-                             ++q) {
+                        lo[0] = cell_start_[row + cx - 1];
+                        hi[0] = cell_start_[row + cx + 2];
+                        ranges = 1;
+                    } else {
+                        for (int ox = -1; ox <= 1; ++ox) {
+                            int xx = cx + ox;
+                            if (xx < 0)
+                                xx += ncx;
+                            else if (xx >= ncx)
+                                xx -= ncx;
+                            lo[ranges] = cell_start_[row + xx];
+                            hi[ranges++] = cell_start_[row + xx + 1];
+                        }
+                    }
+                    for (int r = 0; r < ranges; ++r)
+                        for (int q = lo[r]; q < hi[r]; ++q) {
                             const std::int32_t k = cell_items_[q];
                             if (k > i) consider(i, k);
                         }
-                        continue;
-                    }
-                    for (int ox = -1; ox <= 1; ++ox) {
-                        int xx = cx + ox;
-                        if (xx < 0)
-                            xx += ncx;
-                        else if (xx >= ncx)
-                            xx -= ncx;
-                        const int cc = row + xx;
-                        for (int q = cell_start_[cc]; q < cell_start_[cc + 1]; ++q) {
-                            const std::int32_t k = cell_items_[q];
-                            if (k > i) consider(i, k);
-                        }
-                    }
                 }
             }
-            // k ascending within each row, so the history merge below is a linear pass
-            // (a small insertion sort of (k, sx, sy)).
+            // k ascending within each row (a small insertion sort of (k, sx, sy)): the
+            // history carried below looks pairs up in their rows.
             const std::size_t last = rj.size();
             for (std::size_t a = first + 1; a < last; ++a) {
                 const auto jj = rj[a];
