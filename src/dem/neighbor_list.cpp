@@ -4,17 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace gs::dem {
-
-namespace {
-inline double image_shift(double d, double l) {
-    // shift s such that |d + s| <= l/2
-    if (d > 0.5 * l) return -l;
-    if (d < -0.5 * l) return l;
-    return 0.0;
-}
-} // namespace
 
 void NeighborList::build(const std::vector<double>& x, const std::vector<double>& y, const Box& box,
                          double cutoff, int threads) {
@@ -44,7 +36,8 @@ void NeighborList::build(const std::vector<double>& x, const std::vector<double>
         }
         for (int c = 0; c < ncell; ++c)
             cell_start_[c + 1] += cell_start_[c];
-        cell_items_.resize(static_cast<std::size_t>(n));
+        // (Padded: the candidate gather copies a fixed width past a range's end.)
+        cell_items_.resize(static_cast<std::size_t>(n) + 16);
         auto& fill = fill_;
         fill.assign(cell_start_.begin(), cell_start_.end() - 1);
         for (std::int32_t i = 0; i < n; ++i)
@@ -53,44 +46,86 @@ void NeighborList::build(const std::vector<double>& x, const std::vector<double>
 
     // The rows of particles [i0, i1) (pairs i < k within the cutoff, k ascending) appended
     // to (rj, rsx, rsy); row lengths into new_start_[i + 1].
+    //
+    // Written for the branch predictor: in the dilute gas a stencil holds about three disks,
+    // so the time went into mispredicted branches (a loop exit per cell range, k > i and the
+    // distance test per candidate), not arithmetic.  The candidates of the three stencil rows
+    // are first gathered into one short array by fixed-width copies, then tested in one loop
+    // whose result is written unconditionally and kept by advancing the end (no branch).
     auto rows = [&](std::int32_t i0, std::int32_t i1, std::vector<std::int32_t>& rj,
                     std::vector<double>& rsx, std::vector<double>& rsy) {
-        auto consider = [&](std::int32_t i, std::int32_t k) {
-            double dx = x[i] - x[k];
-            double dy = y[i] - y[k];
-            const double sx = image_shift(dx, box.lx);
-            const double sy = box.periodic_y ? image_shift(dy, box.ly) : 0.0;
-            dx += sx;
-            dy += sy;
-            if (dx * dx + dy * dy < cut2) {
-                rj.push_back(k);
-                rsx.push_back(sx);
-                rsy.push_back(sy);
+        const double lx = box.lx, ly = box.ly, half_lx = 0.5 * lx, half_ly = 0.5 * ly;
+        const bool periodic_y = box.periodic_y;
+        std::size_t end = rj.size();
+        auto room = [&](std::size_t extra) { // capacity for `extra` more unconditional writes
+            if (rj.size() < end + extra) {
+                const std::size_t grown = std::max(2 * rj.size(), end + extra + 64);
+                rj.resize(grown);
+                rsx.resize(grown);
+                rsy.resize(grown);
             }
         };
+        // Candidates k of particle i into rj/rsx/rsy from `end`, kept where k > i and within
+        // the cutoff (the image shift as in the all-pairs path: |d + s| <= l/2).
+        auto test = [&](std::int32_t i, const std::int32_t* cand, std::int32_t count) {
+            const double xi = x[i], yi = y[i];
+            std::int32_t* __restrict oj = rj.data();
+            double* __restrict osx = rsx.data();
+            double* __restrict osy = rsy.data();
+            std::size_t e = end;
+            for (std::int32_t t = 0; t < count; ++t) {
+                const std::int32_t k = cand[t];
+                double dx = xi - x[k];
+                double dy = yi - y[k];
+                const double sx = dx > half_lx ? -lx : (dx < -half_lx ? lx : 0.0);
+                const double sy =
+                    periodic_y ? (dy > half_ly ? -ly : (dy < -half_ly ? ly : 0.0)) : 0.0;
+                dx += sx;
+                dy += sy;
+                oj[e] = k;
+                osx[e] = sx;
+                osy[e] = sy;
+                e += static_cast<std::size_t>((k > i) & (dx * dx + dy * dy < cut2));
+            }
+            end = e;
+        };
+        constexpr std::int32_t kWidth = 16; // fixed copy width (cell_items_ is padded by it)
+        std::int32_t cand[3 * 3 * kWidth + 3 * kWidth];
         for (std::int32_t i = i0; i < i1; ++i) {
-            const std::size_t first = rj.size();
+            const std::size_t first = end;
             if (all_pairs) {
+                room(static_cast<std::size_t>(n));
                 for (std::int32_t k = i + 1; k < n; ++k)
-                    consider(i, k);
+                    cand[0] = k, test(i, cand, 1);
             } else {
                 // (Wrapped by comparison, not %.)
                 const int c = cell_of_[i];
                 const int cy = cell_y_[i], cx = c - cy * ncx;
+                std::int32_t count = 0;
+                // Appends the items [lo, hi): kWidth at a time, the excess overwritten.
+                auto gather = [&](std::int32_t lo, std::int32_t hi) {
+                    for (std::int32_t q = lo; q < hi; q += kWidth) {
+                        std::memcpy(cand + count, cell_items_.data() + q,
+                                    sizeof(std::int32_t) * kWidth);
+                        count += std::min(kWidth, hi - q);
+                        if (count > 3 * 3 * kWidth) { // (a crowded stencil: test in chunks)
+                            room(static_cast<std::size_t>(count));
+                            test(i, cand, count);
+                            count = 0;
+                        }
+                    }
+                };
                 for (int oy = -1; oy <= 1; ++oy) {
                     int yy = cy + oy;
                     if (yy < 0 || yy >= ncy) {
-                        if (!box.periodic_y) continue;
+                        if (!periodic_y) continue;
                         yy += yy < 0 ? ncy : -ncy;
                     }
                     // The row's three cells as item ranges: one range away from the x seam
-                    // (the cells are consecutive; fewer loop exits to mispredict).
+                    // (the cells are consecutive).
                     const int row = yy * ncx;
-                    int lo[3], hi[3], ranges = 0;
                     if (cx > 0 && cx < ncx - 1) {
-                        lo[0] = cell_start_[row + cx - 1];
-                        hi[0] = cell_start_[row + cx + 2];
-                        ranges = 1;
+                        gather(cell_start_[row + cx - 1], cell_start_[row + cx + 2]);
                     } else {
                         for (int ox = -1; ox <= 1; ++ox) {
                             int xx = cx + ox;
@@ -98,20 +133,16 @@ void NeighborList::build(const std::vector<double>& x, const std::vector<double>
                                 xx += ncx;
                             else if (xx >= ncx)
                                 xx -= ncx;
-                            lo[ranges] = cell_start_[row + xx];
-                            hi[ranges++] = cell_start_[row + xx + 1];
+                            gather(cell_start_[row + xx], cell_start_[row + xx + 1]);
                         }
                     }
-                    for (int r = 0; r < ranges; ++r)
-                        for (int q = lo[r]; q < hi[r]; ++q) {
-                            const std::int32_t k = cell_items_[q];
-                            if (k > i) consider(i, k);
-                        }
                 }
+                room(static_cast<std::size_t>(count));
+                test(i, cand, count);
             }
             // k ascending within each row (a small insertion sort of (k, sx, sy)): the
             // history carried below looks pairs up in their rows.
-            const std::size_t last = rj.size();
+            const std::size_t last = end;
             for (std::size_t a = first + 1; a < last; ++a) {
                 const auto jj = rj[a];
                 const double sx = rsx[a], sy = rsy[a];
@@ -128,6 +159,9 @@ void NeighborList::build(const std::vector<double>& x, const std::vector<double>
             }
             new_start_[i + 1] = static_cast<std::int32_t>(last - first);
         }
+        rj.resize(end);
+        rsx.resize(end);
+        rsy.resize(end);
     };
     new_j_.clear();
     new_sx_.clear();
