@@ -50,6 +50,8 @@ dem::DemParams dem_params_from_config(core::Config& cfg) {
     p.neighbor.sort_min_particles =
         cfg.get_int("neighbor.sort_min_particles", p.neighbor.sort_min_particles);
     p.neighbor.sort_interval = cfg.get_int("neighbor.sort_interval", p.neighbor.sort_interval);
+    p.neighbor.reanchor_fraction =
+        cfg.get_double("neighbor.reanchor_fraction", p.neighbor.reanchor_fraction);
 
     p.dt = cfg.get_double("run.dt", p.dt);
     const auto seed = cfg.get_int("run.seed", 1);

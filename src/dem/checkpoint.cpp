@@ -2,6 +2,7 @@
 #include "dem/simulation.hpp"
 
 #include "core/bytes.hpp"
+#include "dem/periodic.hpp"
 
 #include <cmath>
 #include <cstring>
@@ -49,6 +50,7 @@ std::vector<std::uint8_t> Simulation::checkpoint() const {
     w.vec(nl_.touching);
     w.vec(nl_.fn);
     w.vec(nl_.ft);
+    w.vec(nl_.extra_i);
     w.pod(walls_[0]);
     w.pod(walls_[1]);
     w.vec(near_wall_);
@@ -75,6 +77,8 @@ std::vector<std::uint8_t> Simulation::checkpoint() const {
     w.pod(static_cast<std::uint64_t>(calendar_.size()));
     for (const auto& bucket : calendar_)
         w.vec(bucket);
+    w.vec(reanchored_);
+    w.pod(reanchor_budget_);
 
     return core::frame_blob(kMagic, kCheckpointVersion, w.out);
 }
@@ -109,6 +113,7 @@ Simulation Simulation::from_checkpoint(const DemParams& params,
     r.vec(nl.touching, m);
     r.vec(nl.fn, m);
     r.vec(nl.ft, m);
+    r.vec(nl.extra_i);
     r.pod(sim.walls_[0]);
     r.pod(sim.walls_[1]);
     r.vec(sim.near_wall_);
@@ -139,24 +144,53 @@ Simulation Simulation::from_checkpoint(const DemParams& params,
     for (auto& bucket : sim.calendar_) {
         r.vec(bucket);
         for (const auto& wk : bucket)
-            if (wk.i < 0 || wk.j < 0 || static_cast<std::uint64_t>(wk.i) >= n ||
-                static_cast<std::uint64_t>(wk.j) >= n)
+            if (wk.i < 0 || wk.j < -1 || static_cast<std::uint64_t>(wk.i) >= n ||
+                (wk.j >= 0 && static_cast<std::uint64_t>(wk.j) >= n))
                 throw std::invalid_argument("checkpoint: corrupt wake calendar");
     }
+    r.vec(sim.reanchored_);
+    r.pod(sim.reanchor_budget_);
+    for (auto k : sim.reanchored_)
+        if (k < 0 || static_cast<std::uint64_t>(k) >= n)
+            throw std::invalid_argument("checkpoint: corrupt re-anchor list");
     if (!r.done()) throw std::invalid_argument("checkpoint has trailing data");
     // Structural sanity of the neighbour list (indices in range, CSR monotone).
     for (std::uint64_t i = 0; i < n; ++i)
         if (nl.start[i] > nl.start[i + 1])
             throw std::invalid_argument("checkpoint: corrupt neighbour list");
-    if (nl.start[0] != 0 || static_cast<std::uint64_t>(nl.start[n]) != m)
+    if (nl.start[0] != 0 || nl.start[n] < 0 ||
+        static_cast<std::uint64_t>(nl.start[n]) + nl.extra_i.size() != m)
         throw std::invalid_argument("checkpoint: corrupt neighbour list");
     for (auto k : nl.j)
         if (k < 0 || static_cast<std::uint64_t>(k) >= n)
+            throw std::invalid_argument("checkpoint: corrupt neighbour list");
+    for (std::size_t e = 0; e < nl.extra_i.size(); ++e)
+        if (nl.extra_i[e] < 0 || nl.extra_i[e] >= nl.j[nl.start[n] + e])
             throw std::invalid_argument("checkpoint: corrupt neighbour list");
     for (auto k : sim.near_wall_)
         if (k < 0 || static_cast<std::uint64_t>(k) >= n)
             throw std::invalid_argument("checkpoint: corrupt wall list");
     if (params.lazy_free_flight) {
+        sim.reanchored_flag_.assign(n, 0);
+        for (auto k : sim.reanchored_) {
+            if (sim.reanchored_flag_[k])
+                throw std::invalid_argument("checkpoint: corrupt re-anchor list");
+            sim.reanchored_flag_[k] = 1;
+        }
+        // The list's cells, as at its build: the build positions (wrapped) of the disks not
+        // re-anchored since (the re-anchored ones are not looked up there).
+        std::vector<double> bx(sim.x_build_), by(sim.y_build_);
+        for (std::uint64_t i = 0; i < n; ++i) {
+            bx[i] = wrap(bx[i], sim.box_.lx);
+            if (sim.box_.periodic_y)
+                by[i] = wrap(by[i] + 0.5 * sim.box_.ly, sim.box_.ly) - 0.5 * sim.box_.ly;
+        }
+        sim.nl_.bin(bx, by, sim.box_, sim.cutoff_);
+        sim.reanchor_head_.assign(static_cast<std::size_t>(sim.nl_.cell_count()), -1);
+        sim.reanchor_next_.assign(n, -1);
+        sim.reanchor_cell_.assign(n, 0);
+        for (auto k : sim.reanchored_)
+            sim.place_reanchored(k);
         sim.build_full_list();
         for (std::uint64_t i = 0; i < n; ++i)
             if (sim.free_[i].active) sim.active_list_.push_back(static_cast<std::int32_t>(i));

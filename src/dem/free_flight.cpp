@@ -27,6 +27,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace gs::dem {
 
@@ -140,6 +141,15 @@ void Simulation::reset_lazy() {
     calendar_.clear();
     calendar_base_ = step_;
     rebuild_due_ = step_ + kMaxInterval;
+    reanchored_.clear();
+    reanchored_flag_.assign(n, 0);
+    reanchor_head_.clear(); // (sized at the build)
+    reanchor_next_.assign(n, -1);
+    reanchor_cell_.assign(n, 0);
+    reanchor_budget_ = 0;
+    exceeded_.clear();
+    extra_head_.assign(n, -1);
+    extra_full_.clear();
     load_records();
     for (auto& r : records_)
         r.forced = step_; // every disk takes the full AB2 path for the first steps
@@ -173,6 +183,130 @@ void Simulation::build_full_list(std::vector<std::pair<Wake, std::int64_t>>* pre
             if (touch < 0) continue;
             predictions->push_back({{i, k, free_[i].generation, free_[k].generation},
                                     std::max(step_, touch - kWakeMargin)});
+        }
+    }
+    rebuild_extra_adjacency();
+}
+
+void Simulation::add_extra_entry(std::int32_t a, std::int32_t b, std::int32_t q) {
+    const auto e = static_cast<std::int32_t>(extra_full_.size());
+    extra_full_.push_back({b, q, extra_head_[a]});
+    extra_head_[a] = e;
+    extra_full_.push_back({a, q, extra_head_[b]});
+    extra_head_[b] = e + 1;
+}
+
+void Simulation::rebuild_extra_adjacency() {
+    extra_head_.assign(s_.size(), -1);
+    extra_full_.clear();
+    const std::size_t rows = nl_.row_pairs();
+    for (std::size_t e = 0; e < nl_.extra_i.size(); ++e)
+        add_extra_entry(nl_.extra_i[e], nl_.j[rows + e], static_cast<std::int32_t>(rows + e));
+}
+
+void Simulation::place_reanchored(std::int32_t i) {
+    double x = wrap(free_[i].xb, box_.lx), y = free_[i].yb;
+    if (box_.periodic_y) y = wrap(y + 0.5 * box_.ly, box_.ly) - 0.5 * box_.ly;
+    const int c = nl_.cell_of(x, y);
+    reanchor_cell_[i] = c;
+    reanchor_next_[i] = reanchor_head_[c];
+    reanchor_head_[c] = i;
+}
+
+void Simulation::schedule_reanchor(std::int32_t i, std::int64_t step) {
+    schedule({i, -1, free_[i].generation, 0}, step);
+}
+
+// Re-anchoring (docs/dem.md).  The list holds every pair whose build positions were within
+// sigma + skin, and each disk stays within skin/2 of its build position: no unlisted pair
+// can touch.  A disk about to leave its skin/2 (the fastest few of a large system) need not
+// force a rebuild of all N: it takes its current position p as its build position, and the
+// pairs (i, k) with |p - b_k| < sigma + skin that the list lacks are added (b_k: k's build
+// position).  Both members then again stay within skin/2 of theirs, and the argument holds.
+// The candidates are found in the list's cells (build positions), except the disks
+// re-anchored since the build, whose cells are stale: they are checked one by one.
+void Simulation::reanchor(std::int32_t i, std::int64_t step) {
+    FreeState& f = free_[i];
+    const bool active = f.active != 0;
+    const double px = active ? records_[i].x : free_x(i, step);
+    const double py = active ? records_[i].y : free_y(i, step);
+    // (The frame of the positions is kept: px is within skin/2 of the old build position.)
+    f.xb = px;
+    f.yb = py;
+    if (active) {
+        records_[i].xb = px;
+        records_[i].yb = py;
+    }
+    const double lx = box_.lx, ly = box_.ly, half_lx = 0.5 * lx, half_ly = 0.5 * ly;
+    const bool periodic_y = box_.periodic_y;
+    const double cut2 = cutoff_ * cutoff_;
+    auto listed = [&](std::int32_t k) {
+        for (std::int32_t q = full_start_[i]; q < full_start_[i + 1]; ++q)
+            if (full_[q].j == k) return true;
+        for (std::int32_t e = extra_head_[i]; e >= 0; e = extra_full_[e].next)
+            if (extra_full_[e].j == k) return true;
+        return false;
+    };
+    auto consider = [&](std::int32_t k) {
+        if (k == i) return;
+        double dx = px - free_[k].xb, dy = py - free_[k].yb;
+        dx -= lx * std::nearbyint(dx / lx);
+        if (periodic_y) dy -= ly * std::nearbyint(dy / ly);
+        if (dx * dx + dy * dy >= cut2 || listed(k)) return;
+        const std::int32_t a = std::min(i, k), b = std::max(i, k);
+        // The image shift of the pair in its build frames (contacts() adds it).
+        const double bx = free_[a].xb - free_[b].xb, by = free_[a].yb - free_[b].yb;
+        const double sx = bx > half_lx ? -lx : (bx < -half_lx ? lx : 0.0);
+        const double sy = periodic_y ? (by > half_ly ? -ly : (by < -half_ly ? ly : 0.0)) : 0.0;
+        const std::int32_t q = nl_.add_pair(a, b, sx, sy);
+        add_extra_entry(a, b, q);
+        if (active || free_[k].active) return; // (checked at every step from the active one)
+        const std::int64_t touch =
+            predict_touch(i, k, step, px, py, free_x(k, step), free_y(k, step));
+        if (touch >= 0)
+            schedule({i, k, free_[i].generation, free_[k].generation},
+                     std::max(step, touch - kWakeMargin));
+    };
+    double wx = wrap(px, lx), wy = py;
+    if (periodic_y) wy = wrap(py + half_ly, ly) - half_ly;
+    int cells[9];
+    const int nc = nl_.cells_near(wx, wy, cells);
+    for (int c = 0; c < nc; ++c)
+        nl_.for_each_in_cell(cells[c], [&](std::int32_t k) {
+            if (!reanchored_flag_[k]) consider(k);
+        });
+    // (The re-anchored ones by the cells of their new build positions, in index order.)
+    auto& found = reanchor_found_;
+    found.clear();
+    for (int c = 0; c < nc; ++c)
+        for (std::int32_t k = reanchor_head_[cells[c]]; k >= 0; k = reanchor_next_[k])
+            found.push_back(k);
+    std::sort(found.begin(), found.end());
+    for (const std::int32_t k : found)
+        consider(k);
+    if (!reanchored_flag_[i]) {
+        reanchored_flag_[i] = 1;
+        reanchored_.push_back(i);
+    } else { // (out of the list of its old cell)
+        std::int32_t* link = &reanchor_head_[reanchor_cell_[i]];
+        while (*link != i)
+            link = &reanchor_next_[*link];
+        *link = reanchor_next_[i];
+    }
+    place_reanchored(i);
+    // Within reach of a wall row before the next rebuild: the wall pass checks it (in order).
+    const double wall_reach = 0.5 * (p_.system.diameter + p_.wall.disk_diameter) + p_.neighbor.skin;
+    if (p_.wall.enabled && std::fabs(wy) > half_ly - wall_reach) {
+        const auto it = std::lower_bound(near_wall_.begin(), near_wall_.end(), i);
+        if (it == near_wall_.end() || *it != i) near_wall_.insert(it, i);
+    }
+    if (!active) { // (an active disk is checked at every step)
+        const double speed = std::sqrt(f.hx * f.hx + f.hy * f.hy);
+        if (speed > 0) {
+            const double k = std::floor(std::sqrt(half_skin2_) * (1.0 - 1e-9) / speed);
+            if (k < static_cast<double>(rebuild_due_ - step))
+                schedule_reanchor(i,
+                                  step + std::max<std::int64_t>(1, static_cast<std::int64_t>(k)));
         }
     }
 }
@@ -300,15 +434,19 @@ void Simulation::integrate_active() {
         pending.clear();
         free_[i].hx = hx;
         free_[i].hy = hy;
-        for (std::int32_t q = full_start_[i]; q < full_start_[i + 1]; ++q) {
-            const std::int32_t j = full_[q].j;
-            if (free_[j].active) continue; // checked at every step while j is active
+        auto predict = [&](std::int32_t j) {
+            if (free_[j].active) return true; // checked at every step while j is active
             const std::int64_t touch = predict_touch(i, j, n, r.x, r.y, free_x(j, n), free_y(j, n));
-            if (touch < 0) continue;
+            if (touch < 0) return true;
             const std::int64_t at = touch - kWakeMargin;
             if (at <= n + 1) return false;
             pending.emplace_back(j, at);
-        }
+            return true;
+        };
+        for (std::int32_t q = full_start_[i]; q < full_start_[i + 1]; ++q)
+            if (!predict(full_[q].j)) return false;
+        for (std::int32_t e = extra_head_[i]; e >= 0; e = extra_full_[e].next)
+            if (!predict(extra_full_[e].j)) return false;
         free_[i].active = 0;
         ++free_[i].generation;
         free_[i].x = r.x;
@@ -321,8 +459,9 @@ void Simulation::integrate_active() {
         if (speed > 0) {
             const double room = half_skin * (1.0 - 1e-9) - std::sqrt(dx * dx + dy * dy);
             const double k = room > 0 ? std::floor(room / speed) : 0.0;
+            // Re-anchored then (or the list rebuilt, where the re-anchors are used up).
             if (k < static_cast<double>(rebuild_due_ - n))
-                rebuild_due_ = n + static_cast<std::int64_t>(k);
+                schedule_reanchor(i, n + std::max<std::int64_t>(1, static_cast<std::int64_t>(k)));
         }
         for (const auto& pw : pending)
             schedule({i, pw.first, free_[i].generation, free_[pw.first].generation}, pw.second);
@@ -334,43 +473,43 @@ void Simulation::integrate_active() {
     // updated.  A disk going free reads only free disks, so the result is that of one pass
     // in list order, for any number of threads.
     const auto n_active = static_cast<std::int64_t>(active_list_.size());
-    auto& status = active_status_; // 0: updated, 1: quiet, 2: gone free
+    auto& status = active_status_; // 0: updated, 1: quiet, 3: updated, now past skin/2
     status.assign(static_cast<std::size_t>(n_active), 0);
-    bool exceeded = false;
+    exceeded_.clear();
     auto phase1 = [&](std::int64_t slot) {
         const std::int32_t i = active_list_[slot];
         // The active disks are scattered over the arrays (for large N in memory, not in
         // cache): fetch a later one's state while this one is integrated.
         if (slot + static_cast<std::int64_t>(kPrefetch) < n_active)
             prefetch_state(active_list_[slot + kPrefetch]);
-        if (rec[i].forced < quiet_before) {
+        if (rec[i].forced < quiet_before)
             status[slot] = 1;
-            return false;
-        }
-        return update(i);
+        else if (update(i))
+            status[slot] = 3;
     };
     const int step_threads = n_active >= p_.parallel_min_active ? threads_used_ : 1;
     if (step_threads > 1) {
-#pragma omp parallel for schedule(static) reduction(|| : exceeded) num_threads(step_threads)
+#pragma omp parallel for schedule(static) num_threads(step_threads)
         for (std::int64_t slot = 0; slot < n_active; ++slot)
-            exceeded = phase1(slot) || exceeded;
+            phase1(slot);
     } else { // (no OpenMP region: entering one costs microseconds, a step here a few)
         for (std::int64_t slot = 0; slot < n_active; ++slot)
-            exceeded = phase1(slot) || exceeded;
+            phase1(slot);
     }
     std::size_t kept = 0;
     for (std::int64_t slot = 0; slot < n_active; ++slot) {
         const std::int32_t i = active_list_[slot];
         if (status[slot] == 1) {
             if (try_free(i)) continue;
-            exceeded = update(i) || exceeded;
+            if (update(i)) exceeded_.push_back(i);
+        } else if (status[slot] == 3) {
+            exceeded_.push_back(i);
         }
         active_list_[kept++] = i;
     }
     active_list_.resize(kept);
     integrated_particle_steps_ += static_cast<std::int64_t>(kept);
     advance_walls();
-    if (exceeded) rebuild_due_ = std::min(rebuild_due_, n + 1);
 }
 
 void Simulation::rebuild_lazy() {
@@ -385,7 +524,33 @@ void Simulation::rebuild_lazy() {
     const double wall_reach = 0.5 * (p_.system.diameter + p_.wall.disk_diameter) + p_.neighbor.skin;
     const double half_skin = std::sqrt(half_skin2_) * (1.0 - 1e-9);
     rebuild_due_ = step_ + kMaxInterval;
-    auto take_build_position = [&](std::int32_t i) {
+    for (const std::int32_t i : reanchored_) {
+        reanchored_flag_[i] = 0;
+        reanchor_head_[reanchor_cell_[i]] = -1;
+    }
+    reanchored_.clear();
+    reanchored_flag_.resize(static_cast<std::size_t>(n), 0);
+    reanchor_next_.resize(static_cast<std::size_t>(n), -1);
+    reanchor_cell_.resize(static_cast<std::size_t>(n), 0);
+    // The budget of re-anchors to the next rebuild, and the budget + 1 earliest steps at which
+    // a free disk reaches skin/2 (a max-heap: most disks are slow, and leave it at once).
+    const auto budget = static_cast<std::size_t>(p_.neighbor.reanchor_fraction * n);
+    triggers_.clear();
+    // (Disks come in ascending order, so a later one displaces the heap's top only if its
+    // step is earlier: trigger_cut.)
+    std::int64_t trigger_cut = std::numeric_limits<std::int64_t>::max();
+    auto add_trigger = [&](std::int64_t t, std::int32_t i) {
+        if (triggers_.size() <= budget) {
+            triggers_.emplace_back(t, i);
+            std::push_heap(triggers_.begin(), triggers_.end());
+        } else {
+            std::pop_heap(triggers_.begin(), triggers_.end());
+            triggers_.back() = {t, i};
+            std::push_heap(triggers_.begin(), triggers_.end());
+        }
+        if (triggers_.size() > budget) trigger_cut = triggers_.front().first;
+    };
+    auto take_build_position = [&](std::int32_t i) __attribute__((always_inline)) {
         FreeState& f = free_[i];
         f.xb = s_.x[i];
         f.yb = s_.y[i];
@@ -399,8 +564,9 @@ void Simulation::rebuild_lazy() {
             const double speed = std::sqrt(f.hx * f.hx + f.hy * f.hy);
             if (speed > 0) {
                 const double k = std::floor(half_skin / speed);
-                if (k < static_cast<double>(rebuild_due_ - step_))
-                    rebuild_due_ = step_ + static_cast<std::int64_t>(k);
+                if (k < static_cast<double>(kMaxInterval) &&
+                    step_ + static_cast<std::int64_t>(k) < trigger_cut)
+                    add_trigger(step_ + static_cast<std::int64_t>(k), i);
             }
         }
     };
@@ -433,7 +599,16 @@ void Simulation::rebuild_lazy() {
         for (std::int32_t i = 0; i < n; ++i)
             take_build_position(i);
     }
+    // The next rebuild: when the disks re-anchored by then would exceed the budget.  The
+    // free disks that reach skin/2 earlier are re-anchored at their step (the fastest first);
+    // with no budget this is the plain rule, a rebuild when the first one does.
+    reanchor_budget_ = static_cast<std::int64_t>(budget);
+    std::sort_heap(triggers_.begin(), triggers_.end());
+    const std::size_t early = std::min(budget, triggers_.size());
+    if (triggers_.size() > budget) rebuild_due_ = std::min(rebuild_due_, triggers_[budget].first);
     nl_.build(s_.x, s_.y, box_, cutoff_, nthreads);
+    if (reanchor_head_.size() != static_cast<std::size_t>(nl_.cell_count()))
+        reanchor_head_.assign(static_cast<std::size_t>(nl_.cell_count()), -1);
     touching_prev_.clear();
     for (std::size_t q = 0; q < nl_.pairs(); ++q)
         if (nl_.touching[q]) touching_prev_.push_back(static_cast<std::int32_t>(q));
@@ -447,6 +622,9 @@ void Simulation::rebuild_lazy() {
     // The wakes predicted for pairs of free disks, in disk order (by build_full_list).
     for (const auto& [w, at] : predicted_)
         schedule(w, at);
+    for (std::size_t e = 0; e < early; ++e)
+        if (triggers_[e].first < rebuild_due_)
+            schedule_reanchor(triggers_[e].second, std::max(triggers_[e].first, step_ + 1));
     synced_step_ = step_;
     ++rebuilds_;
 }
@@ -454,14 +632,34 @@ void Simulation::rebuild_lazy() {
 void Simulation::advance_lazy() {
     integrate_active();
     ++step_;
-    if (step_ >= rebuild_due_) rebuild_lazy();
-    const auto slot = step_ - calendar_base_;
-    if (slot >= 0 && slot < static_cast<std::int64_t>(calendar_.size())) {
-        auto& bucket = calendar_[static_cast<std::size_t>(slot)];
+    auto bucket_now = [&]() -> std::vector<Wake>* {
+        const auto slot = step_ - calendar_base_;
+        if (slot < 0 || slot >= static_cast<std::int64_t>(calendar_.size())) return nullptr;
+        return &calendar_[static_cast<std::size_t>(slot)];
+    };
+    // The disks to re-anchor now: the active ones found past skin/2, then the free ones due.
+    bool rebuild_now = step_ >= rebuild_due_;
+    if (!rebuild_now) {
+        reanchor_now_ = exceeded_;
+        if (auto* bucket = bucket_now())
+            for (const Wake& w : *bucket)
+                if (w.j < 0 && !free_[w.i].active && free_[w.i].generation == w.gi)
+                    reanchor_now_.push_back(w.i);
+        rebuild_now = static_cast<std::int64_t>(reanchor_now_.size()) > reanchor_budget_;
+    }
+    if (rebuild_now) {
+        rebuild_lazy();
+    } else {
+        reanchor_budget_ -= static_cast<std::int64_t>(reanchor_now_.size());
+        for (const std::int32_t i : reanchor_now_)
+            reanchor(i, step_);
+    }
+    if (auto* bucket_ptr = bucket_now()) {
+        auto& bucket = *bucket_ptr;
         const std::size_t before = active_list_.size();
         for (const Wake& w : bucket)
-            if (!free_[w.i].active && !free_[w.j].active && free_[w.i].generation == w.gi &&
-                free_[w.j].generation == w.gj) {
+            if (w.j >= 0 && !free_[w.i].active && !free_[w.j].active &&
+                free_[w.i].generation == w.gi && free_[w.j].generation == w.gj) {
                 wake(w.i, step_);
                 wake(w.j, step_);
             }
@@ -512,10 +710,9 @@ void Simulation::pair_forces_active() {
                 }
             }
             const double xa = rs[a].x, ya = rs[a].y;
-            for (std::int32_t f = full_start_[a]; f < full_start_[a + 1]; ++f) {
-                const std::int32_t b = full_[f].j;
+            auto check = [&](std::int32_t b, std::int32_t q) __attribute__((always_inline)) {
                 const bool b_active = free_[b].active != 0;
-                if (b_active && b < a) continue; // evaluated from b
+                if (b_active && b < a) return; // evaluated from b
                 const double xb = b_active ? rs[b].x : free_x(b, step);
                 const double yb = b_active ? rs[b].y : free_y(b, step);
                 // The sweep's orientation: i < k, separation x_i - x_k (simulation.cpp).
@@ -532,12 +729,15 @@ void Simulation::pair_forces_active() {
                     else if (dy < -half_ly)
                         dy += ly;
                 }
-                const std::int32_t q = full_[f].q;
                 const double r2 = dx * dx + dy * dy;
-                if (r2 >= d2) continue; // (a pair that stopped touching is reset below)
+                if (r2 >= d2) return; // (a pair that stopped touching is reset below)
                 if (!b_active) woken.push_back(b);
                 rec.push_back(pair_contact(v, i, k, q, dx, dy, r2));
-            }
+            };
+            for (std::int32_t f = full_start_[a]; f < full_start_[a + 1]; ++f)
+                check(full_[f].j, full_[f].q);
+            for (std::int32_t e = extra_head_[a]; e >= 0; e = extra_full_[e].next) // (re-anchored)
+                check(extra_full_[e].j, extra_full_[e].q);
         }
     };
     if (nthreads > 1) {

@@ -8,41 +8,67 @@
 
 namespace gs::dem {
 
+std::int32_t NeighborList::add_pair(std::int32_t i, std::int32_t k, double sx, double sy) {
+    const auto q = static_cast<std::int32_t>(j.size());
+    extra_i.push_back(i);
+    j.push_back(k);
+    shift_x.push_back(sx);
+    shift_y.push_back(sy);
+    stretch.push_back(0.0);
+    ct_prev.push_back(0.0);
+    touching.push_back(0);
+    fn.push_back(0.0);
+    ft.push_back(0.0);
+    return q;
+}
+
+void NeighborList::bin(const std::vector<double>& x, const std::vector<double>& y, const Box& box,
+                       double cutoff) {
+    const auto n = static_cast<std::int32_t>(x.size());
+    n_ = n;
+    ncx_ = static_cast<int>(std::floor(box.lx / cutoff));
+    ncy_ = static_cast<int>(std::floor(box.ly / cutoff));
+    ly_ = box.ly;
+    periodic_y_ = box.periodic_y;
+    all_pairs_ = ncx_ < 3 || ncy_ < 3; // tiny box
+    if (all_pairs_) return;
+    // Counting sort of particles into cells.
+    const int ncx = ncx_, ncy = ncy_;
+    const double cwx = box.lx / ncx, cwy = box.ly / ncy;
+    cwx_ = cwx;
+    cwy_ = cwy;
+    const int ncell = ncx * ncy;
+    cell_start_.assign(static_cast<std::size_t>(ncell) + 1, 0);
+    cell_of_.resize(static_cast<std::size_t>(n));
+    cell_y_.resize(static_cast<std::size_t>(n));
+    for (std::int32_t i = 0; i < n; ++i) {
+        int cx = static_cast<int>(x[i] / cwx);
+        int cy = static_cast<int>((y[i] + 0.5 * box.ly) / cwy);
+        cx = std::clamp(cx, 0, ncx - 1);
+        cy = std::clamp(cy, 0, ncy - 1);
+        const int c = cy * ncx + cx;
+        cell_of_[i] = c;
+        cell_y_[i] = cy;
+        ++cell_start_[c + 1];
+    }
+    for (int c = 0; c < ncell; ++c)
+        cell_start_[c + 1] += cell_start_[c];
+    // (Padded: the candidate gather of build() copies a fixed width past a range's end.)
+    cell_items_.resize(static_cast<std::size_t>(n) + 16);
+    auto& fill = fill_;
+    fill.assign(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::int32_t i = 0; i < n; ++i)
+        cell_items_[fill[cell_of_[i]]++] = i;
+}
+
 void NeighborList::build(const std::vector<double>& x, const std::vector<double>& y, const Box& box,
                          double cutoff, int threads) {
     const auto n = static_cast<std::int32_t>(x.size());
     const double cut2 = cutoff * cutoff;
-    const int ncx = static_cast<int>(std::floor(box.lx / cutoff));
-    const int ncy = static_cast<int>(std::floor(box.ly / cutoff));
-    const bool all_pairs = ncx < 3 || ncy < 3; // tiny box
+    bin(x, y, box, cutoff);
+    const int ncx = ncx_, ncy = ncy_;
+    const bool all_pairs = all_pairs_;
     new_start_.assign(static_cast<std::size_t>(n) + 1, 0);
-
-    if (!all_pairs) {
-        // Counting sort of particles into cells.
-        const double cwx = box.lx / ncx, cwy = box.ly / ncy;
-        const int ncell = ncx * ncy;
-        cell_start_.assign(static_cast<std::size_t>(ncell) + 1, 0);
-        cell_of_.resize(static_cast<std::size_t>(n));
-        cell_y_.resize(static_cast<std::size_t>(n));
-        for (std::int32_t i = 0; i < n; ++i) {
-            int cx = static_cast<int>(x[i] / cwx);
-            int cy = static_cast<int>((y[i] + 0.5 * box.ly) / cwy);
-            cx = std::clamp(cx, 0, ncx - 1);
-            cy = std::clamp(cy, 0, ncy - 1);
-            const int c = cy * ncx + cx;
-            cell_of_[i] = c;
-            cell_y_[i] = cy;
-            ++cell_start_[c + 1];
-        }
-        for (int c = 0; c < ncell; ++c)
-            cell_start_[c + 1] += cell_start_[c];
-        // (Padded: the candidate gather copies a fixed width past a range's end.)
-        cell_items_.resize(static_cast<std::size_t>(n) + 16);
-        auto& fill = fill_;
-        fill.assign(cell_start_.begin(), cell_start_.end() - 1);
-        for (std::int32_t i = 0; i < n; ++i)
-            cell_items_[fill[cell_of_[i]]++] = i;
-    }
 
     // The rows of particles [i0, i1) (pairs i < k within the cutoff, k ascending) appended
     // to (rj, rsx, rsy); row lengths into new_start_[i + 1].
@@ -223,12 +249,16 @@ void NeighborList::build(const std::vector<double>& x, const std::vector<double>
         // carried: found by a scan of the flags, each one's row by bisection of the old
         // starts, its slot in the new row by a short search.  (Merging every row cost more
         // than the rest of the build: a branchy pass over all N rows.)
-        const std::size_t m_old = j.size();
+        // (A pair added after the last build has its lower index in extra_i.)
+        const std::size_t m_old = j.size(), rows_old = row_pairs();
         for (std::size_t a = 0; a < m_old; ++a) {
             if (!touching[a]) continue;
             const auto slot = static_cast<std::int32_t>(a);
-            const auto i = static_cast<std::int32_t>(
-                std::upper_bound(start.begin(), start.end(), slot) - start.begin() - 1);
+            const auto i =
+                a >= rows_old
+                    ? extra_i[a - rows_old]
+                    : static_cast<std::int32_t>(std::upper_bound(start.begin(), start.end(), slot) -
+                                                start.begin() - 1);
             for (std::int32_t b = new_start_[i]; b < new_start_[i + 1]; ++b)
                 if (new_j_[b] == j[a]) {
                     nst[b] = stretch[a];
@@ -240,6 +270,7 @@ void NeighborList::build(const std::vector<double>& x, const std::vector<double>
                 }
         }
     }
+    extra_i.clear();
     start.swap(new_start_);
     j.swap(new_j_);
     shift_x.swap(new_sx_);

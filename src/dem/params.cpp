@@ -37,6 +37,9 @@ std::vector<std::string> validate_and_derive(DemParams& p) {
             err.push_back(fmt::format(
                 "run.dt: {} is larger than a tenth of the contact duration ({:.4g})", p.dt, tc));
     }
+    if (!(p.neighbor.reanchor_fraction >= 0 && p.neighbor.reanchor_fraction <= 1))
+        err.push_back(fmt::format("neighbor.reanchor_fraction: must lie in [0, 1] (got {})",
+                                  p.neighbor.reanchor_fraction));
     if (p.neighbor.sort_interval < 1)
         err.push_back(fmt::format("neighbor.sort_interval: must be at least 1 (got {})",
                                   p.neighbor.sort_interval));

@@ -44,6 +44,10 @@ struct NeighborParams {
     // ... at every sort_interval-th rebuild: between rebuilds a disk moves at most skin/2, so
     // the order decays slowly, and a sort of all arrays costs several rebuilds.
     std::int64_t sort_interval = 16;
+    // Lazy engine: up to this fraction of the disks may be re-anchored between two rebuilds
+    // (docs/dem.md, "Re-anchoring"): the few fastest disks no longer set the rebuild
+    // interval.  0: every disk that reaches skin/2 triggers a rebuild (the plain Verlet rule).
+    double reanchor_fraction = 1.0 / 64;
 };
 
 struct DemParams {

@@ -239,13 +239,18 @@ void Simulation::spatial_sort() {
     };
     if (!nl_.start.empty()) { // (empty at the first build: no history yet)
         std::vector<Carried> carried;
+        const std::size_t rows = nl_.row_pairs();
+        auto carry = [&](std::int32_t i, std::size_t q) {
+            if (!nl_.touching[q]) return;
+            std::int32_t a = inv[i], b = inv[nl_.j[q]];
+            if (a > b) std::swap(a, b);
+            carried.push_back({a, b, nl_.stretch[q], nl_.ct_prev[q], nl_.fn[q], nl_.ft[q]});
+        };
         for (std::int32_t i = 0; i < n; ++i)
             for (std::int32_t q = nl_.start[i]; q < nl_.start[i + 1]; ++q)
-                if (nl_.touching[q]) {
-                    std::int32_t a = inv[i], b = inv[nl_.j[q]];
-                    if (a > b) std::swap(a, b);
-                    carried.push_back({a, b, nl_.stretch[q], nl_.ct_prev[q], nl_.fn[q], nl_.ft[q]});
-                }
+                carry(i, static_cast<std::size_t>(q));
+        for (std::size_t e = 0; e < nl_.extra_i.size(); ++e) // (pairs of re-anchored disks)
+            carry(nl_.extra_i[e], rows + e);
         std::sort(carried.begin(), carried.end(), [](const Carried& u, const Carried& v) {
             return u.a != v.a ? u.a < v.a : u.b < v.b;
         });
@@ -257,6 +262,7 @@ void Simulation::spatial_sort() {
             v->clear();
         kept.j.clear();
         kept.touching.clear();
+        kept.extra_i.clear();
         for (const auto& c : carried) {
             ++kept.start[c.a + 1];
             kept.j.push_back(c.b);
@@ -743,15 +749,20 @@ WallSums Simulation::take_wall_sums() {
 std::vector<ContactRecord> Simulation::contacts() const {
     std::vector<ContactRecord> out;
     const auto n = static_cast<std::int32_t>(s_.size());
+    auto add = [&](std::int32_t i, std::size_t q) {
+        if (!nl_.touching[q]) return;
+        const std::int32_t k = nl_.j[q];
+        const double dx = s_.x[i] - s_.x[k] + nl_.shift_x[q];
+        const double dy = s_.y[i] - s_.y[k] + nl_.shift_y[q];
+        const double r = std::sqrt(dx * dx + dy * dy);
+        out.push_back({i, k, nl_.fn[q], nl_.ft[q], dx / r, dy / r, dx, dy});
+    };
     for (std::int32_t i = 0; i < n; ++i)
-        for (std::int32_t q = nl_.start[i]; q < nl_.start[i + 1]; ++q) {
-            if (!nl_.touching[q]) continue;
-            const std::int32_t k = nl_.j[q];
-            const double dx = s_.x[i] - s_.x[k] + nl_.shift_x[q];
-            const double dy = s_.y[i] - s_.y[k] + nl_.shift_y[q];
-            const double r = std::sqrt(dx * dx + dy * dy);
-            out.push_back({i, k, nl_.fn[q], nl_.ft[q], dx / r, dy / r, dx, dy});
-        }
+        for (std::int32_t q = nl_.start[i]; q < nl_.start[i + 1]; ++q)
+            add(i, static_cast<std::size_t>(q));
+    const std::size_t rows = nl_.row_pairs(); // (pairs added for re-anchored disks)
+    for (std::size_t e = 0; e < nl_.extra_i.size(); ++e)
+        add(nl_.extra_i[e], rows + e);
     for (const auto& c : wall_contacts_) {
         const auto i = static_cast<std::int32_t>(c.key / (2 * n_wall_disks_));
         const int side = static_cast<int>((c.key / n_wall_disks_) % 2);

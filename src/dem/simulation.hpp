@@ -135,7 +135,7 @@ class Simulation {
     // a format version and a checksum.  A simulation restored from them continues
     // bit-identically.  from_checkpoint throws std::invalid_argument with the reason for a
     // truncated, corrupted, foreign or mismatched (other N) checkpoint.
-    static constexpr std::uint32_t kCheckpointVersion = 3;
+    static constexpr std::uint32_t kCheckpointVersion = 4;
     std::vector<std::uint8_t> checkpoint() const;
     static Simulation from_checkpoint(const DemParams& params,
                                       const std::vector<std::uint8_t>& bytes);
@@ -180,7 +180,7 @@ class Simulation {
     // Lazy free flight (free_flight.cpp).  A free disk i moves on x = free_[i].x +
     // (n - free_[i].step) free_[i].hx; only the active ones are integrated.
     struct Wake {
-        std::int32_t i, j;    // the pair predicted to touch
+        std::int32_t i, j;    // the pair predicted to touch; j < 0: re-anchor the free disk i
         std::uint32_t gi, gj; // their generations when predicted (stale when changed)
     };
     void advance_lazy();
@@ -191,6 +191,14 @@ class Simulation {
     // listed pair of free disks that may touch before the next rebuild, in disk order.
     void build_full_list(std::vector<std::pair<Wake, std::int64_t>>* predictions = nullptr);
     void wake(std::int32_t i, std::int64_t step);
+    // Re-anchoring (docs/dem.md, "Re-anchoring"): the disk i, about to leave its skin/2,
+    // takes its current position as its build position; its pairs within the cutoff of it
+    // that the list lacks are added.  The step at which a free disk must be re-anchored.
+    void reanchor(std::int32_t i, std::int64_t step);
+    void schedule_reanchor(std::int32_t i, std::int64_t step);
+    void rebuild_extra_adjacency();
+    void add_extra_entry(std::int32_t a, std::int32_t b, std::int32_t q);
+    void place_reanchored(std::int32_t i); // (into the cell of its build position)
     void merge_woken(std::size_t first);
     void prefetch_state(std::int32_t i) const;
     // Step at which the free disks i and j (positions at `step`) may first touch, or -1.
@@ -291,6 +299,23 @@ class Simulation {
     std::vector<FreeState> sort_scratch_free_;
     std::vector<DiskRecord> sort_scratch_records_;
     std::vector<std::pair<std::int32_t, std::int64_t>> pending_wakes_; // (partner, step)
+    // Re-anchoring: the disks re-anchored since the last rebuild (their cells in the list's
+    // grid are stale), the re-anchors left before the next one forces a rebuild, the active
+    // disks found past skin/2 at this step, and the pairs added since the rebuild, per disk
+    // (a linked list into extra_full_, -1 ends it).
+    std::vector<std::int32_t> reanchored_;
+    std::vector<std::uint8_t> reanchored_flag_;
+    // ... and where they are now: the re-anchored disks of each of the list's cells, a linked
+    // list from reanchor_head_[cell] through reanchor_next_ (-1 ends it).
+    std::vector<std::int32_t> reanchor_head_, reanchor_next_, reanchor_cell_, reanchor_found_;
+    std::int64_t reanchor_budget_ = 0;
+    std::vector<std::int32_t> exceeded_, reanchor_now_;
+    std::vector<std::pair<std::int64_t, std::int32_t>> triggers_; // (step, disk) at a rebuild
+    struct ExtraEntry {
+        std::int32_t j, q, next;
+    };
+    std::vector<std::int32_t> extra_head_;
+    std::vector<ExtraEntry> extra_full_;
 };
 
 } // namespace gs::dem

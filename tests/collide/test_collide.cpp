@@ -53,7 +53,9 @@ TEST(Collide, MeasurementsConvergeWhenDtIsHalved) {
         const auto a = collide::pair_collision_averaged(p, g * kPi / 180, 2.0, 16);
         const auto b = collide::pair_collision_averaged(half, g * kPi / 180, 2.0, 16);
         EXPECT_LT(std::fabs(a.e[kBis] - b.e[kBis]), 1e-3) << "gamma " << g;
-        if (g > 0) EXPECT_LT(std::fabs(a.beta[kBis] - b.beta[kBis]), 1e-3) << "gamma " << g;
+        if (g > 0) {
+            EXPECT_LT(std::fabs(a.beta[kBis] - b.beta[kBis]), 1e-3) << "gamma " << g;
+        }
     }
     const auto a = collide::pair_collision_averaged(sticky, 5 * kPi / 180, 0.02, 16);
     const auto b = collide::pair_collision_averaged(sticky_half, 5 * kPi / 180, 0.02, 16);
