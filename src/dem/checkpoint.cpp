@@ -79,6 +79,7 @@ std::vector<std::uint8_t> Simulation::checkpoint() const {
         w.vec(bucket);
     w.vec(reanchored_);
     w.pod(reanchor_budget_);
+    w.pod(reanchors_);
 
     return core::frame_blob(kMagic, kCheckpointVersion, w.out);
 }
@@ -150,6 +151,7 @@ Simulation Simulation::from_checkpoint(const DemParams& params,
     }
     r.vec(sim.reanchored_);
     r.pod(sim.reanchor_budget_);
+    r.pod(sim.reanchors_);
     for (auto k : sim.reanchored_)
         if (k < 0 || static_cast<std::uint64_t>(k) >= n)
             throw std::invalid_argument("checkpoint: corrupt re-anchor list");

@@ -226,6 +226,7 @@ void Simulation::schedule_reanchor(std::int32_t i, std::int64_t step) {
 // The candidates are found in the list's cells (build positions), except the disks
 // re-anchored since the build, whose cells are stale: they are checked one by one.
 void Simulation::reanchor(std::int32_t i, std::int64_t step) {
+    ++reanchors_;
     FreeState& f = free_[i];
     const bool active = f.active != 0;
     const double px = active ? records_[i].x : free_x(i, step);
@@ -532,24 +533,11 @@ void Simulation::rebuild_lazy() {
     reanchored_flag_.resize(static_cast<std::size_t>(n), 0);
     reanchor_next_.resize(static_cast<std::size_t>(n), -1);
     reanchor_cell_.resize(static_cast<std::size_t>(n), 0);
-    // The budget of re-anchors to the next rebuild, and the budget + 1 earliest steps at which
-    // a free disk reaches skin/2 (a max-heap: most disks are slow, and leave it at once).
+    // The budget of re-anchors to the next rebuild, and the step at which each free disk
+    // reaches skin/2 (as an offset k from now, -1 for none within kMaxInterval), counted by k.
     const auto budget = static_cast<std::size_t>(p_.neighbor.reanchor_fraction * n);
-    triggers_.clear();
-    // (Disks come in ascending order, so a later one displaces the heap's top only if its
-    // step is earlier: trigger_cut.)
-    std::int64_t trigger_cut = std::numeric_limits<std::int64_t>::max();
-    auto add_trigger = [&](std::int64_t t, std::int32_t i) {
-        if (triggers_.size() <= budget) {
-            triggers_.emplace_back(t, i);
-            std::push_heap(triggers_.begin(), triggers_.end());
-        } else {
-            std::pop_heap(triggers_.begin(), triggers_.end());
-            triggers_.back() = {t, i};
-            std::push_heap(triggers_.begin(), triggers_.end());
-        }
-        if (triggers_.size() > budget) trigger_cut = triggers_.front().first;
-    };
+    trigger_k_.assign(static_cast<std::size_t>(n), -1);
+    trigger_count_.assign(static_cast<std::size_t>(kMaxInterval), 0);
     auto take_build_position = [&](std::int32_t i) __attribute__((always_inline)) {
         FreeState& f = free_[i];
         f.xb = s_.x[i];
@@ -564,9 +552,10 @@ void Simulation::rebuild_lazy() {
             const double speed = std::sqrt(f.hx * f.hx + f.hy * f.hy);
             if (speed > 0) {
                 const double k = std::floor(half_skin / speed);
-                if (k < static_cast<double>(kMaxInterval) &&
-                    step_ + static_cast<std::int64_t>(k) < trigger_cut)
-                    add_trigger(step_ + static_cast<std::int64_t>(k), i);
+                if (k < static_cast<double>(kMaxInterval)) {
+                    trigger_k_[i] = static_cast<std::int32_t>(k);
+                    ++trigger_count_[static_cast<std::size_t>(k)];
+                }
             }
         }
     };
@@ -603,9 +592,22 @@ void Simulation::rebuild_lazy() {
     // free disks that reach skin/2 earlier are re-anchored at their step (the fastest first);
     // with no budget this is the plain rule, a rebuild when the first one does.
     reanchor_budget_ = static_cast<std::int64_t>(budget);
-    std::sort_heap(triggers_.begin(), triggers_.end());
-    const std::size_t early = std::min(budget, triggers_.size());
-    if (triggers_.size() > budget) rebuild_due_ = std::min(rebuild_due_, triggers_[budget].first);
+    // The (budget + 1)-th earliest disk sets the rebuild; the earlier ones are re-anchored.
+    std::int32_t cut = static_cast<std::int32_t>(kMaxInterval);
+    for (std::size_t k = 0, seen = 0; k < trigger_count_.size(); ++k) {
+        seen += static_cast<std::size_t>(trigger_count_[k]);
+        if (seen > budget) {
+            cut = static_cast<std::int32_t>(k);
+            break;
+        }
+    }
+    rebuild_due_ = std::min(rebuild_due_, step_ + cut);
+    triggers_.clear();
+    for (std::int32_t i = 0; i < n; ++i)
+        if (trigger_k_[i] >= 0 && trigger_k_[i] < cut)
+            triggers_.emplace_back(step_ + trigger_k_[i], i);
+    std::sort(triggers_.begin(), triggers_.end());
+    const std::size_t early = triggers_.size();
     nl_.build(s_.x, s_.y, box_, cutoff_, nthreads);
     if (reanchor_head_.size() != static_cast<std::size_t>(nl_.cell_count()))
         reanchor_head_.assign(static_cast<std::size_t>(nl_.cell_count()), -1);

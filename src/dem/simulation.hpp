@@ -115,6 +115,12 @@ class Simulation {
     double spring_energy() const { return spring_normal_ + spring_tangential_; }
     WallSums take_wall_sums();
     std::int64_t rebuilds() const { return rebuilds_; }
+    // Lazy engine: disks re-anchored in all (docs/dem.md, "Re-anchoring"), and since the
+    // last rebuild.
+    std::int64_t reanchors() const { return reanchors_; }
+    std::int64_t reanchored_since_rebuild() const {
+        return static_cast<std::int64_t>(reanchored_.size());
+    }
     // Lazy free flight: disks integrated step by step at the current step, and the
     // particle-steps integrated so far (the rest were advanced analytically).
     std::int64_t active_count() const { return static_cast<std::int64_t>(active_list_.size()); }
@@ -308,9 +314,10 @@ class Simulation {
     // ... and where they are now: the re-anchored disks of each of the list's cells, a linked
     // list from reanchor_head_[cell] through reanchor_next_ (-1 ends it).
     std::vector<std::int32_t> reanchor_head_, reanchor_next_, reanchor_cell_, reanchor_found_;
-    std::int64_t reanchor_budget_ = 0;
+    std::int64_t reanchor_budget_ = 0, reanchors_ = 0;
     std::vector<std::int32_t> exceeded_, reanchor_now_;
     std::vector<std::pair<std::int64_t, std::int32_t>> triggers_; // (step, disk) at a rebuild
+    std::vector<std::int32_t> trigger_k_, trigger_count_;
     struct ExtraEntry {
         std::int32_t j, q, next;
     };

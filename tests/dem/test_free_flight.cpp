@@ -108,12 +108,16 @@ TEST(FreeFlight, KineticEnergyOverFourSeedsAgreesWithTheSweep) {
 }
 
 TEST(FreeFlight, CheckpointOfALazyRunRestoresBitIdentically) {
-    // Mid-run (free disks with pending wakes, contacts open), restored and continued.
+    // Mid-run (free disks with pending wakes, contacts open, disks re-anchored since the
+    // last rebuild with pairs added for them), restored and continued.
     auto p = paper(true);
     p.system.n_particles = 1500;
     p.system.channel_width = 60;
+    p.neighbor.reanchor_fraction = 0.25;
     dem::Simulation a(p);
     a.advance(3001);
+    while (a.reanchored_since_rebuild() == 0 || a.neighbor_list().extra_i.empty())
+        a.advance(1);
     ASSERT_GT(a.contacts().size(), 0u);
     ASSERT_LT(a.active_count(), 1500);
     auto b = dem::Simulation::from_checkpoint(p, a.checkpoint());
@@ -122,6 +126,7 @@ TEST(FreeFlight, CheckpointOfALazyRunRestoresBitIdentically) {
     EXPECT_EQ(max_deviation(a, b), 0.0);
     EXPECT_EQ(a.energetics().dissipated(), b.energetics().dissipated());
     EXPECT_EQ(a.rebuilds(), b.rebuilds());
+    EXPECT_EQ(a.reanchors(), b.reanchors());
     // A sweep configuration cannot read a lazy checkpoint (and says why).
     auto sweep = p;
     sweep.lazy_free_flight = false;
@@ -152,4 +157,97 @@ TEST(FreeFlight, ThreadCountDoesNotChangeTheBits) {
         EXPECT_EQ(a.energetics().dissipated(), s->energetics().dissipated());
         EXPECT_EQ(a.integrated_particle_steps(), s->integrated_particle_steps());
     }
+}
+
+// Re-anchoring (free_flight.cpp, docs/dem.md): a disk about to leave its skin/2 takes its
+// position as its build position and the missing pairs are added, instead of a rebuild.
+// The Verlet argument must still hold: at every step, every pair of disks that touch is in
+// the list (its rows or the added pairs), checked against all pairs by brute force, with a
+// budget far above the default so that most would-be rebuilds are re-anchors.
+// (A contact missed by the list is not evaluated, so it lasts, and deepens: every third step
+// is checked.)
+TEST(Reanchoring, EveryTouchingPairIsListedAtEveryStep) {
+    auto p = paper(true, 3);
+    p.system.n_particles = 1200;
+    p.system.channel_width = 60;
+    p.neighbor.reanchor_fraction = 0.5;
+    auto plain = p;
+    plain.neighbor.reanchor_fraction = 0;
+    dem::Simulation sim(p), ref(plain);
+    const double d = p.system.diameter;
+    std::int64_t touching_pairs = 0, via_added = 0;
+    for (int step = 0; step < 1000; ++step) {
+        sim.advance(3);
+        ref.advance(3);
+        const auto& s = sim.particles();
+        const auto& nl = sim.neighbor_list();
+        const std::size_t n = s.size(), rows = nl.row_pairs();
+        auto listed = [&](std::int32_t i, std::int32_t k, bool& added) {
+            for (std::int32_t q = nl.start[i]; q < nl.start[i + 1]; ++q)
+                if (nl.j[q] == k) return true;
+            for (std::size_t e = 0; e < nl.extra_i.size(); ++e)
+                if (nl.extra_i[e] == i && nl.j[rows + e] == k) return added = true;
+            return false;
+        };
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t k = i + 1; k < n; ++k) {
+                double dx = s.x[i] - s.x[k];
+                dx -= sim.box().lx * std::round(dx / sim.box().lx);
+                const double dy = s.y[i] - s.y[k];
+                if (dx * dx + dy * dy >= d * d) continue;
+                ++touching_pairs;
+                bool added = false;
+                ASSERT_TRUE(
+                    listed(static_cast<std::int32_t>(i), static_cast<std::int32_t>(k), added))
+                    << "touching pair " << i << ", " << k << " not listed at step "
+                    << sim.step_count();
+                via_added += added;
+            }
+    }
+    // The scheme was exercised, and it saved rebuilds.
+    EXPECT_GT(sim.reanchors(), 100);
+    EXPECT_GT(via_added, 0);
+    EXPECT_GT(touching_pairs, 1000);
+    EXPECT_LT(sim.rebuilds(), ref.rebuilds() / 2);
+    std::printf(
+        "re-anchoring: %lld re-anchors, %lld rebuilds (%lld without); %lld of %lld touching "
+        "pair-steps found among the added pairs\n",
+        static_cast<long long>(sim.reanchors()), static_cast<long long>(sim.rebuilds()),
+        static_cast<long long>(ref.rebuilds()), static_cast<long long>(via_added),
+        static_cast<long long>(touching_pairs));
+}
+
+TEST(Reanchoring, TrajectoryAgreesWithTheSweepToRoundOff) {
+    // As FreeFlight.TrajectoryAgreesWithTheSweepToRoundOff, with most would-be rebuilds
+    // replaced by re-anchors: the same contacts, forces summed in another order.
+    dem::Simulation warm(paper(false));
+    warm.advance(2500);
+    const dem::Particles state = warm.particles();
+    auto p = paper(true);
+    p.neighbor.reanchor_fraction = 0.5;
+    dem::Simulation lazy(p, state), sweep(paper(false), state);
+    lazy.advance(125);
+    sweep.advance(125);
+    EXPECT_GT(lazy.reanchors(), 0);
+    EXPECT_LT(max_deviation(lazy, sweep), 1e-9);
+    EXPECT_EQ(lazy.contacts().size(), sweep.contacts().size());
+    EXPECT_NEAR(lazy.energetics().dissipated(), sweep.energetics().dissipated(),
+                1e-9 * (1 + sweep.energetics().dissipated()));
+}
+
+TEST(Reanchoring, NoBudgetIsThePlainVerletRule) {
+    // reanchor_fraction = 0: a rebuild whenever a disk reaches skin/2, as before re-anchoring
+    // existed; the default budget re-anchors instead and rebuilds less often.
+    auto p = paper(true, 5);
+    p.system.n_particles = 2000;
+    p.system.channel_width = 80;
+    auto none = p;
+    none.neighbor.reanchor_fraction = 0;
+    dem::Simulation a(none), b(p);
+    a.advance(3000);
+    b.advance(3000);
+    EXPECT_EQ(a.reanchors(), 0);
+    EXPECT_TRUE(a.neighbor_list().extra_i.empty());
+    EXPECT_GT(b.reanchors(), 0);
+    EXPECT_LT(b.rebuilds(), a.rebuilds());
 }
