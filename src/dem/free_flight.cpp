@@ -683,17 +683,15 @@ void Simulation::pair_forces_active() {
     // ones), so its history is written by one thread; forces go to per-thread records.
     const auto n_active = static_cast<std::int64_t>(active_list_.size());
     const int nthreads = n_active >= p_.parallel_min_active ? threads_used_ : 1;
-    if (static_cast<int>(lazy_records_t_.size()) < nthreads) {
-        lazy_records_t_.resize(static_cast<std::size_t>(nthreads));
-        woken_t_.resize(static_cast<std::size_t>(nthreads));
-    }
+    if (static_cast<int>(thread_buffers_.size()) < nthreads)
+        thread_buffers_.resize(static_cast<std::size_t>(nthreads));
     for (int t = 0; t < nthreads; ++t) {
-        lazy_records_t_[static_cast<std::size_t>(t)].clear();
-        woken_t_[static_cast<std::size_t>(t)].clear();
+        thread_buffers_[static_cast<std::size_t>(t)].records.clear();
+        thread_buffers_[static_cast<std::size_t>(t)].woken.clear();
     }
     auto contact_pass = [&](int t, std::int64_t first, std::int64_t last) {
-        auto& rec = lazy_records_t_[static_cast<std::size_t>(t)];
-        auto& woken = woken_t_[static_cast<std::size_t>(t)];
+        auto& rec = thread_buffers_[static_cast<std::size_t>(t)].records;
+        auto& woken = thread_buffers_[static_cast<std::size_t>(t)].woken;
         for (std::int64_t slot = first; slot < last; ++slot) {
             const std::int32_t a = active_list_[slot];
             if (slot + static_cast<std::int64_t>(kPrefetch) < n_active) {
@@ -756,9 +754,9 @@ void Simulation::pair_forces_active() {
     rec.clear();
     woken_.clear();
     for (int t = 0; t < nthreads; ++t) {
-        const auto& rt = lazy_records_t_[static_cast<std::size_t>(t)];
+        const auto& rt = thread_buffers_[static_cast<std::size_t>(t)].records;
         rec.insert(rec.end(), rt.begin(), rt.end());
-        const auto& wt = woken_t_[static_cast<std::size_t>(t)];
+        const auto& wt = thread_buffers_[static_cast<std::size_t>(t)].woken;
         woken_.insert(woken_.end(), wt.begin(), wt.end());
     }
     // Free disks found touching start being integrated at this step.

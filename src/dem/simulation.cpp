@@ -488,7 +488,8 @@ void Simulation::pair_forces() {
     std::uint8_t* __restrict touching = nl_.touching.data();
     double* __restrict stretch = nl_.stretch.data();
     const int nthreads = threads_used_;
-    if (static_cast<int>(pair_records_.size()) != nthreads) pair_records_.assign(nthreads, {});
+    if (static_cast<int>(thread_buffers_.size()) < nthreads)
+        thread_buffers_.resize(static_cast<std::size_t>(nthreads));
     const ArraysAccess v = arrays();
 
     // Phase 1 (parallel over i, contiguous blocks): distance checks and the contact law.
@@ -496,7 +497,7 @@ void Simulation::pair_forces() {
 #pragma omp parallel num_threads(nthreads)
     {
         const int t = nthreads > 1 ? omp_get_thread_num() : 0;
-        auto& rec = pair_records_[t];
+        auto& rec = thread_buffers_[static_cast<std::size_t>(t)].records;
         rec.clear();
 #pragma omp for schedule(static)
         for (std::int32_t i = 0; i < n; ++i) {
@@ -533,8 +534,8 @@ void Simulation::pair_forces() {
     // are contiguous and ordered, so this order, and with it every sum, is the serial one:
     // results do not depend on the thread count.
     double sums[5] = {0, 0, 0, 0, 0};
-    for (const auto& rec : pair_records_)
-        apply_pair_records(v, rec, sums);
+    for (int t = 0; t < nthreads; ++t)
+        apply_pair_records(v, thread_buffers_[static_cast<std::size_t>(t)].records, sums);
     add_pair_sums(sums);
 }
 

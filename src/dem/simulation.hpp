@@ -245,7 +245,14 @@ class Simulation {
     mutable std::vector<std::int64_t>
         last_forced_step_;         // last step at which a particle felt a force
     std::vector<std::int64_t> id_; // identity of the particle in each slot
-    std::vector<std::vector<PairRecord>> pair_records_; // per thread, reused every step
+    // What each thread of a parallel contact pass produces, reused every step; a cache line
+    // or more apart (vectors side by side would bounce the line holding their ends between
+    // the cores at every push_back).
+    struct alignas(64) ThreadBuffers {
+        std::vector<PairRecord> records;
+        std::vector<std::int32_t> woken; // (lazy engine) free partners found touching
+    };
+    std::vector<ThreadBuffers> thread_buffers_;
     double cutoff_ = 0, half_skin2_ = 0;
     int threads_used_ = 1;
     std::int64_t step_ = 0, rebuilds_ = 0;
@@ -296,8 +303,6 @@ class Simulation {
     bool full_flush_ = false;
     bool arrays_changed_ = false; // s_ was handed out for changes (mutable_particles)
     std::vector<PairRecord> lazy_records_;
-    std::vector<std::vector<PairRecord>> lazy_records_t_;  // per thread
-    std::vector<std::vector<std::int32_t>> woken_t_;       // per thread
     std::vector<std::pair<Wake, std::int64_t>> predicted_; // a rebuild's predicted wakes
     std::vector<std::int32_t> full_fill_;                  // build_full_list's cursors
     std::vector<double> sort_scratch_double_;              // spatial_sort's permutation buffers
