@@ -732,8 +732,8 @@ Registrar
                 "Engine (docs/dem.md): run.free_flight = \"lazy\" (default: disks in free flight "
                 "are advanced analytically, only those near a contact are integrated) or "
                 "\"sweep\" (every disk every step, the reference path); run.threads (0 = all "
-                "cores) is used from run.parallel_min_particles disks on (default 2e6 lazy, "
-                "2e4 sweep); summary.json records threads_used and integrated_fraction.");
+                "cores) is used from run.parallel_min_particles disks on (default 2e4 for "
+                "both engines); summary.json records threads_used and integrated_fraction.");
             return [o] { return run_dem(*o); };
         });
 

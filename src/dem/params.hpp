@@ -60,16 +60,15 @@ struct DemParams {
     std::uint64_t seed = 1;
     int threads = 1;
     // Smaller systems run on one thread whatever `threads` says (docs/dem.md: the parallel
-    // step only pays off from some 2e4 particles (sweep) on this kind of machine; for the
-    // lazy engine two threads measured no faster up to 1e6, hence 2e6).  -1: that default
-    // for the engine.
+    // step only pays off from some 2e4 particles on this kind of machine, for both engines).
+    // -1: that default for the engine.
     std::int64_t parallel_min_particles = -1;
-    static constexpr std::int64_t kParallelMinSweep = 20000, kParallelMinLazy = 2000000;
+    static constexpr std::int64_t kParallelMinSweep = 20000, kParallelMinLazy = 20000;
     // The lazy engine's per-step passes (AB2 of the active disks, their contact pass) use the
     // threads only while at least this many disks are active: below, a step is less work
     // than the OpenMP regions cost; its rebuilds use them from parallel_min_particles on.
     // (Not a configuration key: tests set 0 to exercise the parallel passes.)
-    std::int64_t parallel_min_active = 8192;
+    std::int64_t parallel_min_active = 1024;
     // Free flight (docs/dem.md, "Lazy free flight"): true advances a disk that feels no force
     // analytically, x = x_a + k dx, and integrates only the disks near a contact step by step;
     // false sweeps every disk every step (the reference path).  Both are the same AB2 scheme;

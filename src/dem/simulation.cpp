@@ -46,10 +46,10 @@ void Simulation::setup() {
     // Below parallel_min_particles the threads would spend each step moving the particle
     // arrays between the cores' caches (measured: 2 threads 2.7x slower than 1 at N = 5000,
     // 1.9x faster at N = 50000), so small systems run on one thread.
-    // The lazy engine's step is the few active disks, in one record each (memory latency,
-    // not bandwidth): two threads measured no faster up to 1e6 disks (1.04-1.07x slower at
-    // 5e3-5e4, equal at 2e5, 0.95-1.06x at 1e6 over two series), so the default threshold
-    // (kParallelMinLazy) lies beyond.
+    // The lazy engine's step is the few active disks, in one record each; two threads pay
+    // from about 2e4 disks too (dilute gas: 0.93 -> 0.85 ns at 2e4, 1.29 -> 1.04 at 2e5,
+    // 1.64 -> 1.06 at 1e6), but not for the paper's clustered N = 5000 run (1.62 s on one
+    // thread, 1.71 s on two: its rare rebuilds are too small to share).
     const std::int64_t parallel_min = p_.parallel_min_particles >= 0 ? p_.parallel_min_particles
                                       : p_.lazy_free_flight          ? DemParams::kParallelMinLazy
                                                                      : DemParams::kParallelMinSweep;
