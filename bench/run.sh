@@ -14,10 +14,13 @@ if [ ! -f "$snap" ]; then
   echo "bench: paper run for the clustered state (t = 380, 1 thread)" >&2
   "$bin" dem configs/paper.toml --out out/bench-paper --force -q --set run.threads=1
 fi
-echo "== Google Benchmark (medians of 3); arguments: threads/lazy (1 lazy, 0 sweep), scaling: N/threads/lazy"
+echo "== Google Benchmark (medians of 3; the scaling of 5); arguments: threads/lazy (1 lazy, 0 sweep), scaling: N/threads/lazy"
 GRANSHEAR_LATE_SNAPSHOT=$snap build/release/bench/bench_dem --benchmark_repetitions=3 \
-  --benchmark_report_aggregates_only=true --benchmark_filter="${BENCH_FILTER:-(run|floor|scaling)}" 2>/dev/null |
+  --benchmark_report_aggregates_only=true --benchmark_filter="${BENCH_FILTER:-(run|floor)}" 2>/dev/null |
   grep -E '_median|^Benchmark|^-' || true
+# (The VM's memory speed comes in bursts: at N = 1e6 single runs vary by up to 1.5x.)
+build/release/bench/bench_dem --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
+  --benchmark_filter="${BENCH_SCALING_FILTER:-scaling}" 2>/dev/null | grep -E '_median' || true
 if command -v perf >/dev/null && [ "${BENCH_PERF:-1}" = 1 ]; then
   echo "== perf profile of the whole paper run (lazy, 1 thread, fields sampled): self time"
   if perf record -q -o out/bench-perf.data "$bin" dem configs/paper.toml --out out/bench-perf-run \

@@ -42,6 +42,9 @@ constexpr double kInflate = 1e-6;
 
 // Active disks ahead whose state is prefetched.
 constexpr std::size_t kPrefetch = 8;
+// ... and in the contact pass (its stages: kContactPrefetch, half and a quarter of it ahead;
+// 16 and 32 measured no faster at N = 1e6).
+constexpr std::size_t kContactPrefetch = 8;
 
 // x + l round((ref - x) / l): the image of x nearest to ref.  Nearly always x itself or one
 // box length away (the anchor of a free disk is within skin/2 of its build position in some
@@ -694,13 +697,14 @@ void Simulation::pair_forces_active() {
         auto& woken = thread_buffers_[static_cast<std::size_t>(t)].woken;
         for (std::int64_t slot = first; slot < last; ++slot) {
             const std::int32_t a = active_list_[slot];
-            if (slot + static_cast<std::int64_t>(kPrefetch) < n_active) {
-                const std::int32_t later = active_list_[slot + kPrefetch];
+            if (slot + static_cast<std::int64_t>(kContactPrefetch) < n_active) {
+                const std::int32_t later = active_list_[slot + kContactPrefetch];
                 __builtin_prefetch(&rs[later]);
                 __builtin_prefetch(&full_start_[later]);
-                __builtin_prefetch(&full_[full_start_[active_list_[slot + kPrefetch / 2]]]);
+                __builtin_prefetch(&extra_head_[later]);
+                __builtin_prefetch(&full_[full_start_[active_list_[slot + kContactPrefetch / 2]]]);
                 // (Three stages: the row's start, the row, then the partners' state.)
-                const std::int32_t soon = active_list_[slot + kPrefetch / 4];
+                const std::int32_t soon = active_list_[slot + kContactPrefetch / 4];
                 for (std::int32_t f = full_start_[soon]; f < full_start_[soon + 1]; ++f) {
                     const std::int32_t b = full_[f].j;
                     __builtin_prefetch(&free_[b]);
