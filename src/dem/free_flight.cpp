@@ -744,6 +744,11 @@ void Simulation::pair_forces_active() {
                 check(extra_full_[e].j, extra_full_[e].q);
         }
     };
+    auto& split_disks = thread_split_disks_; // the first disk of each thread's block
+    split_disks.assign(static_cast<std::size_t>(nthreads), 0);
+    for (int t = 1; t < nthreads; ++t)
+        split_disks[static_cast<std::size_t>(t)] =
+            n_active > 0 ? active_list_[n_active * t / nthreads] : 0;
     if (nthreads > 1) {
 #pragma omp parallel num_threads(nthreads)
         {
@@ -797,7 +802,39 @@ void Simulation::pair_forces_active() {
     for (const PairRecord& pr : rec)
         touching_prev_.push_back(pr.q);
     double sums[5] = {0, 0, 0, 0, 0};
-    apply_pair_records(v, rec, sums);
+    if (nthreads > 1 && !rec.empty()) {
+        // On the threads: each applies the forces on the disks of its block of the contact
+        // pass (lower indices to the lower thread; the records it wrote stay in its cache),
+        // in pair order, so every disk's sum is the serial one; the sums of powers and
+        // energies follow in pair order on one thread.
+        const auto& split = split_disks;
+        const double inv_m = 1.0 / p_.system.mass, inv_i = 1.0 / p_.system.inertia;
+#pragma omp parallel num_threads(nthreads)
+        {
+            const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+            const std::int32_t lo = t == 0 ? std::numeric_limits<std::int32_t>::min()
+                                           : split[static_cast<std::size_t>(t)];
+            const std::int32_t hi = t == nt - 1 ? std::numeric_limits<std::int32_t>::max()
+                                                : split[static_cast<std::size_t>(t + 1)];
+            for (const PairRecord& pr : rec) {
+                if (pr.i >= lo && pr.i < hi) {
+                    v.ax(pr.i) += pr.fx * inv_m;
+                    v.ay(pr.i) += pr.fy * inv_m;
+                    v.alpha(pr.i) += pr.torque * inv_i;
+                    v.forced(pr.i) = step;
+                }
+                if (pr.k >= lo && pr.k < hi) {
+                    v.ax(pr.k) -= pr.fx * inv_m;
+                    v.ay(pr.k) -= pr.fy * inv_m;
+                    v.alpha(pr.k) += pr.torque * inv_i;
+                    v.forced(pr.k) = step;
+                }
+            }
+        }
+        sum_pair_records(rec, sums);
+    } else {
+        apply_pair_records(v, rec, sums);
+    }
     add_pair_sums(sums);
 }
 

@@ -587,6 +587,27 @@ PairRecord Simulation::pair_contact(const Access& v, std::int32_t i, std::int32_
     return pr;
 }
 
+void Simulation::sum_pair_records(const std::vector<PairRecord>& records, double sums[5]) {
+    // (The sums and the largest overlap of apply_pair_records, in the same order.)
+    double pdn = sums[0], pdt = sums[1], pwt = sums[2], spring_n = sums[3], spring_t = sums[4];
+    for (const PairRecord& pr : records) {
+        if (pr.overlap > max_overlap_) {
+            max_overlap_ = pr.overlap;
+            max_overlap_particle_ = pr.i;
+        }
+        pdn += pr.power_normal;
+        pdt += pr.power_tangential;
+        pwt += pr.tangential_work_rate;
+        spring_n += pr.spring_normal;
+        spring_t += pr.spring_tangential;
+    }
+    sums[0] = pdn;
+    sums[1] = pdt;
+    sums[2] = pwt;
+    sums[3] = spring_n;
+    sums[4] = spring_t;
+}
+
 void Simulation::add_pair_sums(const double sums[5]) {
     power_now_[0] += sums[0];
     power_now_[1] += sums[1];

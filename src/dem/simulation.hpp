@@ -173,6 +173,8 @@ class Simulation {
     template <class Access>
     void apply_pair_records(const Access& v, const std::vector<PairRecord>& records,
                             double sums[5]);
+    // Only the sums (and the largest overlap) of apply_pair_records, in the same order.
+    void sum_pair_records(const std::vector<PairRecord>& records, double sums[5]);
     // Adds the sums of apply_pair_records to this step's powers and spring energies.
     void add_pair_sums(const double sums[5]);
     template <class Access>
@@ -253,6 +255,7 @@ class Simulation {
         std::vector<std::int32_t> woken; // (lazy engine) free partners found touching
     };
     std::vector<ThreadBuffers> thread_buffers_;
+    std::vector<std::int32_t> thread_split_disks_; // (lazy contact pass) each block's first disk
     double cutoff_ = 0, half_skin2_ = 0;
     int threads_used_ = 1;
     std::int64_t step_ = 0, rebuilds_ = 0;
