@@ -540,24 +540,34 @@ void Simulation::rebuild_lazy() {
     // reaches skin/2 (as an offset k from now, -1 for none within kMaxInterval), counted by k.
     const auto budget = static_cast<std::size_t>(p_.neighbor.reanchor_fraction * n);
     trigger_k_.assign(static_cast<std::size_t>(n), -1);
-    trigger_count_.assign(static_cast<std::size_t>(kMaxInterval), 0);
-    auto take_build_position = [&](std::int32_t i) __attribute__((always_inline)) {
+    // (Each thread lists its block's disks near a wall and active ones, and counts its
+    // block's steps; the lists are joined in block order: the serial order.)
+    if (static_cast<int>(thread_buffers_.size()) < nthreads)
+        thread_buffers_.resize(static_cast<std::size_t>(nthreads));
+    for (int t = 0; t < nthreads; ++t) {
+        auto& b = thread_buffers_[static_cast<std::size_t>(t)];
+        b.near_wall.clear();
+        b.active.clear();
+        b.trigger_count.assign(static_cast<std::size_t>(kMaxInterval), 0);
+    }
+    auto take_build_position = [&](ThreadBuffers & b, std::int32_t i)
+        __attribute__((always_inline)) {
         FreeState& f = free_[i];
         f.xb = s_.x[i];
         f.yb = s_.y[i];
         if (p_.wall.enabled && std::fabs(f.yb) > 0.5 * box_.ly - wall_reach)
-            near_wall_.push_back(i);
+            b.near_wall.push_back(i);
         if (f.active) {
             rec[i].xb = f.xb;
             rec[i].yb = f.yb;
-            active_list_.push_back(i);
+            b.active.push_back(i);
         } else {
             const double speed = std::sqrt(f.hx * f.hx + f.hy * f.hy);
             if (speed > 0) {
                 const double k = std::floor(half_skin / speed);
                 if (k < static_cast<double>(kMaxInterval)) {
                     trigger_k_[i] = static_cast<std::int32_t>(k);
-                    ++trigger_count_[static_cast<std::size_t>(k)];
+                    ++b.trigger_count[static_cast<std::size_t>(k)];
                 }
             }
         }
@@ -568,28 +578,56 @@ void Simulation::rebuild_lazy() {
     // The positions, wrapped, into the arrays the search and the sort read (only the active
     // disks' records are touched: a free disk's position is its anchor's), and, unless the
     // disks are about to be renumbered, the rest in the same pass over the disks.
-    for (std::int32_t i = 0; i < n; ++i) {
-        double x, y;
-        if (free_[i].active) {
-            DiskRecord& r = rec[i];
-            r.x = wrap(r.x, box_.lx);
-            if (box_.periodic_y) r.y = wrap(r.y + 0.5 * box_.ly, box_.ly) - 0.5 * box_.ly;
-            x = r.x;
-            y = r.y;
-        } else {
-            x = wrap(free_x(i, step_), box_.lx);
-            y = free_y(i, step_);
-            if (box_.periodic_y) y = wrap(y + 0.5 * box_.ly, box_.ly) - 0.5 * box_.ly;
+    auto positions = [&](ThreadBuffers& b, std::int32_t i0, std::int32_t i1) {
+        for (std::int32_t i = i0; i < i1; ++i) {
+            double x, y;
+            if (free_[i].active) {
+                DiskRecord& r = rec[i];
+                r.x = wrap(r.x, box_.lx);
+                if (box_.periodic_y) r.y = wrap(r.y + 0.5 * box_.ly, box_.ly) - 0.5 * box_.ly;
+                x = r.x;
+                y = r.y;
+            } else {
+                x = wrap(free_x(i, step_), box_.lx);
+                y = free_y(i, step_);
+                if (box_.periodic_y) y = wrap(y + 0.5 * box_.ly, box_.ly) - 0.5 * box_.ly;
+            }
+            s_.x[i] = x;
+            s_.y[i] = y;
+            if (!sort_now) take_build_position(b, i);
         }
-        s_.x[i] = x;
-        s_.y[i] = y;
-        if (!sort_now) take_build_position(i);
-    }
+    };
+    auto build_positions = [&](ThreadBuffers& b, std::int32_t i0, std::int32_t i1) {
+        for (std::int32_t i = i0; i < i1; ++i)
+            take_build_position(b, i);
+    };
+    // Contiguous blocks of disks, one per thread.
+    auto blocks = [&](auto&& pass) {
+        if (nthreads == 1) {
+            pass(thread_buffers_[0], 0, n);
+            return;
+        }
+#pragma omp parallel num_threads(nthreads)
+        {
+            const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+            pass(thread_buffers_[static_cast<std::size_t>(t)],
+                 static_cast<std::int32_t>(std::int64_t{n} * t / nt),
+                 static_cast<std::int32_t>(std::int64_t{n} * (t + 1) / nt));
+        }
+    };
+    blocks(positions);
     if (sort_now) {
         spatial_sort();
         rec = records_.data();
-        for (std::int32_t i = 0; i < n; ++i)
-            take_build_position(i);
+        blocks(build_positions);
+    }
+    trigger_count_.assign(static_cast<std::size_t>(kMaxInterval), 0);
+    for (int t = 0; t < nthreads; ++t) {
+        const auto& b = thread_buffers_[static_cast<std::size_t>(t)];
+        near_wall_.insert(near_wall_.end(), b.near_wall.begin(), b.near_wall.end());
+        active_list_.insert(active_list_.end(), b.active.begin(), b.active.end());
+        for (std::size_t k = 0; k < trigger_count_.size(); ++k)
+            trigger_count_[k] += b.trigger_count[k];
     }
     // The next rebuild: when the disks re-anchored by then would exceed the budget.  The
     // free disks that reach skin/2 earlier are re-anchored at their step (the fastest first);

@@ -253,6 +253,8 @@ class Simulation {
     struct alignas(64) ThreadBuffers {
         std::vector<PairRecord> records;
         std::vector<std::int32_t> woken; // (lazy engine) free partners found touching
+        // (lazy rebuild) disks near a wall row, active disks, skin/2 steps counted
+        std::vector<std::int32_t> near_wall, active, trigger_count;
     };
     std::vector<ThreadBuffers> thread_buffers_;
     std::vector<std::int32_t> thread_split_disks_; // (lazy contact pass) each block's first disk
