@@ -26,6 +26,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -160,12 +161,40 @@ void Simulation::reset_lazy() {
 
 void Simulation::build_full_list(std::vector<std::pair<Wake, std::int64_t>>* predictions) {
     const auto n = static_cast<std::int32_t>(s_.size());
+    // Row of disk x: its lower partners (pairs listed under them) ascending, then its own
+    // half-list row.  On the threads (blocks of disks) for large systems: a lower partner's
+    // slot in the row is taken by an atomic cursor, and the lower parts are sorted after, so
+    // the list is the serial one.
+    const int nthreads = threads_used_;
     full_start_.assign(static_cast<std::size_t>(n) + 1, 0);
-    for (std::int32_t i = 0; i < n; ++i)
-        for (std::int32_t q = nl_.start[i]; q < nl_.start[i + 1]; ++q) {
-            ++full_start_[i + 1];
-            ++full_start_[nl_.j[q] + 1];
+    auto blocks = [&](auto&& pass) {
+        if (nthreads == 1) {
+            pass(0, 0, n);
+            return;
         }
+#pragma omp parallel num_threads(nthreads)
+        {
+            const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+            pass(t, static_cast<std::int32_t>(std::int64_t{n} * t / nt),
+                 static_cast<std::int32_t>(std::int64_t{n} * (t + 1) / nt));
+        }
+    };
+    // (Atomic only where two threads may meet.)
+    auto bump = [&](std::int32_t& c, std::int32_t d) {
+        if (nthreads > 1)
+            return std::atomic_ref<std::int32_t>(c).fetch_add(d, std::memory_order_relaxed);
+        const std::int32_t old = c;
+        c += d;
+        return old;
+    };
+    // Counts: row lengths of the half list, plus one per lower partner.
+    blocks([&](int, std::int32_t i0, std::int32_t i1) {
+        for (std::int32_t i = i0; i < i1; ++i) {
+            bump(full_start_[i + 1], nl_.start[i + 1] - nl_.start[i]);
+            for (std::int32_t q = nl_.start[i]; q < nl_.start[i + 1]; ++q)
+                bump(full_start_[nl_.j[q] + 1], 1);
+        }
+    });
     for (std::int32_t i = 0; i < n; ++i)
         full_start_[i + 1] += full_start_[i];
     const auto m = static_cast<std::size_t>(full_start_[n]);
@@ -173,21 +202,45 @@ void Simulation::build_full_list(std::vector<std::pair<Wake, std::int64_t>>* pre
     full_.resize(m);
     auto& fill = full_fill_; // (reused: a fresh array of N costs page faults at every build)
     fill.assign(full_start_.begin(), full_start_.end() - 1);
-    for (std::int32_t i = 0; i < n; ++i) {
-        // In the same pass: when may each pair of free disks touch?
-        const bool i_free = predictions != nullptr && !free_[i].active;
-        for (std::int32_t q = nl_.start[i]; q < nl_.start[i + 1]; ++q) {
-            const std::int32_t k = nl_.j[q];
-            full_[fill[i]++] = {k, q};
-            full_[fill[k]++] = {i, q};
-            if (!i_free || free_[k].active) continue;
-            const std::int64_t touch =
-                predict_touch(i, k, step_, s_.x[i], s_.y[i], s_.x[k], s_.y[k]);
-            if (touch < 0) continue;
-            predictions->push_back({{i, k, free_[i].generation, free_[k].generation},
-                                    std::max(step_, touch - kWakeMargin)});
+    if (static_cast<int>(thread_buffers_.size()) < nthreads)
+        thread_buffers_.resize(static_cast<std::size_t>(nthreads));
+    blocks([&](int t, std::int32_t i0, std::int32_t i1) {
+        auto& predicted = thread_buffers_[static_cast<std::size_t>(t)].predicted;
+        predicted.clear();
+        for (std::int32_t i = i0; i < i1; ++i) {
+            // The own row after the lower partners: their number is the row's length minus
+            // the half row's.
+            std::int32_t own = full_start_[i + 1] - (nl_.start[i + 1] - nl_.start[i]);
+            // In the same pass: when may each pair of free disks touch?
+            const bool i_free = predictions != nullptr && !free_[i].active;
+            for (std::int32_t q = nl_.start[i]; q < nl_.start[i + 1]; ++q) {
+                const std::int32_t k = nl_.j[q];
+                full_[own++] = {k, q};
+                full_[bump(fill[k], 1)] = {i, q};
+                if (!i_free || free_[k].active) continue;
+                const std::int64_t touch =
+                    predict_touch(i, k, step_, s_.x[i], s_.y[i], s_.x[k], s_.y[k]);
+                if (touch < 0) continue;
+                predicted.push_back({{i, k, free_[i].generation, free_[k].generation},
+                                     std::max(step_, touch - kWakeMargin)});
+            }
         }
-    }
+    });
+    if (nthreads > 1) // (the lower partners ascending, as one thread writes them)
+        blocks([&](int, std::int32_t i0, std::int32_t i1) {
+            for (std::int32_t x = i0; x < i1; ++x) {
+                const auto lower_end = full_.begin() + fill[x];
+                auto first = full_.begin() + full_start_[x];
+                if (lower_end - first > 1)
+                    std::sort(first, lower_end,
+                              [](const FullEntry& u, const FullEntry& v) { return u.j < v.j; });
+            }
+        });
+    if (predictions != nullptr)
+        for (int t = 0; t < nthreads; ++t) {
+            const auto& predicted = thread_buffers_[static_cast<std::size_t>(t)].predicted;
+            predictions->insert(predictions->end(), predicted.begin(), predicted.end());
+        }
     rebuild_extra_adjacency();
 }
 

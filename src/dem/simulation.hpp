@@ -255,6 +255,7 @@ class Simulation {
         std::vector<std::int32_t> woken; // (lazy engine) free partners found touching
         // (lazy rebuild) disks near a wall row, active disks, skin/2 steps counted
         std::vector<std::int32_t> near_wall, active, trigger_count;
+        std::vector<std::pair<Wake, std::int64_t>> predicted; // (lazy full list) touches
     };
     std::vector<ThreadBuffers> thread_buffers_;
     std::vector<std::int32_t> thread_split_disks_; // (lazy contact pass) each block's first disk
