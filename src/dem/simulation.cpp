@@ -588,7 +588,6 @@ PairRecord Simulation::pair_contact(const Access& v, std::int32_t i, std::int32_
 }
 
 void Simulation::sum_pair_records(const std::vector<PairRecord>& records, double sums[5]) {
-    // (The sums and the largest overlap of apply_pair_records, in the same order.)
     double pdn = sums[0], pdt = sums[1], pwt = sums[2], spring_n = sums[3], spring_t = sums[4];
     for (const PairRecord& pr : records) {
         if (pr.overlap > max_overlap_) {
@@ -621,12 +620,7 @@ void Simulation::apply_pair_records(const Access& v, const std::vector<PairRecor
                                     double sums[5]) {
     const double inv_m = 1.0 / p_.system.mass, inv_i = 1.0 / p_.system.inertia;
     const std::int64_t step = step_;
-    double pdn = sums[0], pdt = sums[1], pwt = sums[2], spring_n = sums[3], spring_t = sums[4];
     for (const PairRecord& pr : records) {
-        if (pr.overlap > max_overlap_) {
-            max_overlap_ = pr.overlap;
-            max_overlap_particle_ = pr.i;
-        }
         v.ax(pr.i) += pr.fx * inv_m;
         v.ay(pr.i) += pr.fy * inv_m;
         v.ax(pr.k) -= pr.fx * inv_m;
@@ -634,17 +628,8 @@ void Simulation::apply_pair_records(const Access& v, const std::vector<PairRecor
         v.alpha(pr.i) += pr.torque * inv_i;
         v.alpha(pr.k) += pr.torque * inv_i;
         v.forced(pr.i) = v.forced(pr.k) = step;
-        pdn += pr.power_normal;
-        pdt += pr.power_tangential;
-        pwt += pr.tangential_work_rate;
-        spring_n += pr.spring_normal;
-        spring_t += pr.spring_tangential;
     }
-    sums[0] = pdn;
-    sums[1] = pdt;
-    sums[2] = pwt;
-    sums[3] = spring_n;
-    sums[4] = spring_t;
+    sum_pair_records(records, sums);
 }
 
 template <class Access>

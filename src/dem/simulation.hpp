@@ -173,7 +173,7 @@ class Simulation {
     template <class Access>
     void apply_pair_records(const Access& v, const std::vector<PairRecord>& records,
                             double sums[5]);
-    // Only the sums (and the largest overlap) of apply_pair_records, in the same order.
+    // The records' powers and energies added to sums, and the largest overlap, in order.
     void sum_pair_records(const std::vector<PairRecord>& records, double sums[5]);
     // Adds the sums of apply_pair_records to this step's powers and spring energies.
     void add_pair_sums(const double sums[5]);
