@@ -733,7 +733,10 @@ Registrar
                 "are advanced analytically, only those near a contact are integrated) or "
                 "\"sweep\" (every disk every step, the reference path); run.threads (0 = all "
                 "cores) is used from run.parallel_min_particles disks on (default 2e4 for "
-                "both engines); summary.json records threads_used and integrated_fraction.");
+                "both engines); summary.json records threads_used and integrated_fraction. The "
+                "lazy engine re-anchors the fastest disks instead of rebuilding the neighbour "
+                "list, up to neighbor.reanchor_fraction (default 1/64) of them per interval (0: "
+                "a rebuild whenever a disk has moved skin/2).");
             return [o] { return run_dem(*o); };
         });
 
