@@ -159,24 +159,22 @@ TEST(FreeFlight, ThreadCountDoesNotChangeTheBits) {
     }
 }
 
-// Re-anchoring (free_flight.cpp, docs/dem.md): a disk about to leave its skin/2 takes its
-// position as its build position and the missing pairs are added, instead of a rebuild.
-// The Verlet argument must still hold: at every step, every pair of disks that touch is in
-// the list (its rows or the added pairs), checked against all pairs by brute force, with a
-// budget far above the default so that most would-be rebuilds are re-anchors.
-// (A contact missed by the list is not evaluated, so it lasts, and deepens: every third step
-// is checked.)
-TEST(Reanchoring, EveryTouchingPairIsListedAtEveryStep) {
-    auto p = paper(true, 3);
-    p.system.n_particles = 1200;
-    p.system.channel_width = 60;
-    p.neighbor.reanchor_fraction = 0.5;
+namespace {
+
+struct ListedCounts {
+    std::int64_t touching_pairs = 0, via_added = 0, reanchors = 0, rebuilds = 0, plain_rebuilds = 0;
+};
+
+// Runs p (and p with the plain rule, for its rebuild count) for 3 x `checks` steps; every
+// third step, every touching pair (brute force over all pairs, minimum image in the periodic
+// directions) must be in the list.
+ListedCounts check_touching_pairs_listed(const dem::DemParams& p, int checks) {
     auto plain = p;
     plain.neighbor.reanchor_fraction = 0;
     dem::Simulation sim(p), ref(plain);
     const double d = p.system.diameter;
-    std::int64_t touching_pairs = 0, via_added = 0;
-    for (int step = 0; step < 1000; ++step) {
+    ListedCounts c;
+    for (int check = 0; check < checks; ++check) {
         sim.advance(3);
         ref.advance(3);
         const auto& s = sim.particles();
@@ -193,28 +191,63 @@ TEST(Reanchoring, EveryTouchingPairIsListedAtEveryStep) {
             for (std::size_t k = i + 1; k < n; ++k) {
                 double dx = s.x[i] - s.x[k];
                 dx -= sim.box().lx * std::round(dx / sim.box().lx);
-                const double dy = s.y[i] - s.y[k];
+                double dy = s.y[i] - s.y[k];
+                if (sim.box().periodic_y) dy -= sim.box().ly * std::round(dy / sim.box().ly);
                 if (dx * dx + dy * dy >= d * d) continue;
-                ++touching_pairs;
+                ++c.touching_pairs;
                 bool added = false;
-                ASSERT_TRUE(
+                EXPECT_TRUE(
                     listed(static_cast<std::int32_t>(i), static_cast<std::int32_t>(k), added))
                     << "touching pair " << i << ", " << k << " not listed at step "
                     << sim.step_count();
-                via_added += added;
+                if (::testing::Test::HasFailure()) return c;
+                c.via_added += added;
             }
     }
+    c.reanchors = sim.reanchors();
+    c.rebuilds = sim.rebuilds();
+    c.plain_rebuilds = ref.rebuilds();
+    return c;
+}
+
+} // namespace
+
+// Re-anchoring (free_flight.cpp, docs/dem.md): a disk about to leave its skin/2 takes its
+// position as its build position and the missing pairs are added, instead of a rebuild.
+// The Verlet argument must still hold: at every step, every pair of disks that touch is in
+// the list (its rows or the added pairs), checked against all pairs by brute force, with a
+// budget far above the default so that most would-be rebuilds are re-anchors.
+// (A contact missed by the list is not evaluated, so it lasts, and deepens: every third step
+// is checked.)
+TEST(Reanchoring, EveryTouchingPairIsListedAtEveryStep) {
+    auto p = paper(true, 3);
+    p.system.n_particles = 1200;
+    p.system.channel_width = 60;
+    p.neighbor.reanchor_fraction = 0.5;
+    const ListedCounts c = check_touching_pairs_listed(p, 1000);
     // The scheme was exercised, and it saved rebuilds.
-    EXPECT_GT(sim.reanchors(), 100);
-    EXPECT_GT(via_added, 0);
-    EXPECT_GT(touching_pairs, 1000);
-    EXPECT_LT(sim.rebuilds(), ref.rebuilds() / 2);
-    std::printf(
-        "re-anchoring: %lld re-anchors, %lld rebuilds (%lld without); %lld of %lld touching "
-        "pair-steps found among the added pairs\n",
-        static_cast<long long>(sim.reanchors()), static_cast<long long>(sim.rebuilds()),
-        static_cast<long long>(ref.rebuilds()), static_cast<long long>(via_added),
-        static_cast<long long>(touching_pairs));
+    EXPECT_GT(c.reanchors, 100);
+    EXPECT_GT(c.via_added, 0);
+    EXPECT_GT(c.touching_pairs, 1000);
+    EXPECT_LT(c.rebuilds, c.plain_rebuilds / 2);
+    std::printf("re-anchoring: %lld re-anchors, %lld rebuilds (%lld without); %lld of %lld "
+                "touching pair-steps found among the added pairs\n",
+                static_cast<long long>(c.reanchors), static_cast<long long>(c.rebuilds),
+                static_cast<long long>(c.plain_rebuilds), static_cast<long long>(c.via_added),
+                static_cast<long long>(c.touching_pairs));
+}
+
+TEST(Reanchoring, EveryTouchingPairIsListedInAPeriodicBox) {
+    // The same without walls: periodic in y as well (cells and images across both seams).
+    auto p = paper(true, 9);
+    p.system.n_particles = 1000;
+    p.system.channel_width = 50;
+    p.wall.enabled = false;
+    p.neighbor.reanchor_fraction = 0.5;
+    const ListedCounts c = check_touching_pairs_listed(p, 800);
+    EXPECT_GT(c.reanchors, 100);
+    EXPECT_GT(c.touching_pairs, 1000);
+    EXPECT_LT(c.rebuilds, c.plain_rebuilds / 2);
 }
 
 TEST(Reanchoring, TrajectoryAgreesWithTheSweepToRoundOff) {
