@@ -57,6 +57,23 @@ inline double nearest_image(double x, double ref, double l) {
     return x + l * std::nearbyint(d / l);
 }
 
+// f(t, first, last) for contiguous blocks [first, last) of [0, n), one per thread t (block t
+// before block t + 1); one thread enters no OpenMP region (that costs microseconds, a lazy
+// step here a few).
+template <class Index, class F>
+void for_blocks(int threads, Index n, F&& f) {
+    if (threads == 1) {
+        f(0, Index{0}, n);
+        return;
+    }
+#pragma omp parallel num_threads(threads)
+    {
+        const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+        f(t, static_cast<Index>(static_cast<std::int64_t>(n) * t / nt),
+          static_cast<Index>(static_cast<std::int64_t>(n) * (t + 1) / nt));
+    }
+}
+
 } // namespace
 
 double Simulation::free_x(std::int32_t i, std::int64_t step) const {
@@ -167,18 +184,7 @@ void Simulation::build_full_list(std::vector<std::pair<Wake, std::int64_t>>* pre
     // the list is the serial one.
     const int nthreads = threads_used_;
     full_start_.assign(static_cast<std::size_t>(n) + 1, 0);
-    auto blocks = [&](auto&& pass) {
-        if (nthreads == 1) {
-            pass(0, 0, n);
-            return;
-        }
-#pragma omp parallel num_threads(nthreads)
-        {
-            const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-            pass(t, static_cast<std::int32_t>(std::int64_t{n} * t / nt),
-                 static_cast<std::int32_t>(std::int64_t{n} * (t + 1) / nt));
-        }
-    };
+    auto blocks = [&](auto&& pass) { for_blocks(nthreads, n, pass); };
     // (Atomic only where two threads may meet.)
     auto bump = [&](std::int32_t& c, std::int32_t d) {
         if (nthreads > 1)
@@ -656,17 +662,9 @@ void Simulation::rebuild_lazy() {
     };
     // Contiguous blocks of disks, one per thread.
     auto blocks = [&](auto&& pass) {
-        if (nthreads == 1) {
-            pass(thread_buffers_[0], 0, n);
-            return;
-        }
-#pragma omp parallel num_threads(nthreads)
-        {
-            const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-            pass(thread_buffers_[static_cast<std::size_t>(t)],
-                 static_cast<std::int32_t>(std::int64_t{n} * t / nt),
-                 static_cast<std::int32_t>(std::int64_t{n} * (t + 1) / nt));
-        }
+        for_blocks(nthreads, n, [&](int t, std::int32_t i0, std::int32_t i1) {
+            pass(thread_buffers_[static_cast<std::size_t>(t)], i0, i1);
+        });
     };
     blocks(positions);
     if (sort_now) {
@@ -840,16 +838,7 @@ void Simulation::pair_forces_active() {
     for (int t = 1; t < nthreads; ++t)
         split_disks[static_cast<std::size_t>(t)] =
             n_active > 0 ? active_list_[n_active * t / nthreads] : 0;
-    if (nthreads > 1) {
-#pragma omp parallel num_threads(nthreads)
-        {
-            // Contiguous blocks of the active list, one per thread.
-            const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-            contact_pass(t, n_active * t / nt, n_active * (t + 1) / nt);
-        }
-    } else {
-        contact_pass(0, 0, n_active);
-    }
+    for_blocks(nthreads, n_active, contact_pass); // (contiguous blocks of the active list)
     auto& rec = lazy_records_;
     rec.clear();
     woken_.clear();
