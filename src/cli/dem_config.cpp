@@ -9,9 +9,49 @@ namespace gs::cli {
 dem::DemParams dem_params_from_config(core::Config& cfg) {
     dem::DemParams p;
     auto& s = p.system;
+    // The boundary (docs/dem.md, "Boundaries"): each kind has its own keys, and those of
+    // another kind are refused rather than silently ignored.
+    const auto boundary = cfg.get_string("system.boundary", "walls");
+    if (boundary == "walls")
+        s.boundary = dem::BoundaryKind::walls;
+    else if (boundary == "periodic")
+        s.boundary = dem::BoundaryKind::periodic;
+    else if (boundary == "lees_edwards")
+        s.boundary = dem::BoundaryKind::lees_edwards;
+    else
+        cfg.fail("system.boundary",
+                 fmt::format("must be \"walls\", \"periodic\" or \"lees_edwards\" (got \"{}\")",
+                             boundary));
+    if (cfg.has("wall.enabled"))
+        cfg.fail("wall.enabled", "replaced by system.boundary (\"walls\", \"periodic\" or "
+                                 "\"lees_edwards\"); wall.enabled = false is system.boundary = "
+                                 "\"periodic\"");
+    const bool walls = s.boundary == dem::BoundaryKind::walls;
+    if (!walls) {
+        for (const char* key :
+             {"system.channel_width", "wall.disk_diameter", "wall.disk_spacing", "wall.speed",
+              "wall.mass", "wall.relaxation_rate", "init.shear_profile"})
+            if (cfg.has(key))
+                cfg.fail(key, fmt::format("belongs to the walls: a {} box has none (its size "
+                                          "follows from system.n_particles, "
+                                          "system.area_fraction and system.aspect_ratio)",
+                                          boundary));
+    } else {
+        for (const char* key : {"system.aspect_ratio", "system.shear_rate"})
+            if (cfg.has(key))
+                cfg.fail(key, "belongs to the periodic and Lees-Edwards boxes: the channel's "
+                              "size is system.channel_width and its walls move at wall.speed");
+    }
+    if (s.boundary == dem::BoundaryKind::periodic && cfg.has("system.shear_rate"))
+        cfg.fail("system.shear_rate",
+                 "a periodic box is not sheared (system.boundary = \"lees_edwards\" is)");
     s.n_particles = cfg.get_int("system.n_particles", s.n_particles);
     s.channel_width = cfg.get_double("system.channel_width", s.channel_width);
     s.area_fraction = cfg.get_double("system.area_fraction", s.area_fraction);
+    s.aspect_ratio = cfg.get_double("system.aspect_ratio", s.aspect_ratio);
+    s.shear_rate = cfg.get_double("system.shear_rate", s.shear_rate);
+    if (s.boundary == dem::BoundaryKind::lees_edwards && !cfg.has("system.shear_rate"))
+        cfg.fail("system.shear_rate", "a Lees-Edwards box needs its shear rate (>= 0)");
     s.inertia = cfg.get_double("particle.inertia", s.inertia);
 
     auto& c = p.contact;
@@ -36,7 +76,6 @@ dem::DemParams dem_params_from_config(core::Config& cfg) {
     c.clamp_attractive = cfg.get_bool("contact.clamp_attractive", c.clamp_attractive);
 
     auto& w = p.wall;
-    w.enabled = cfg.get_bool("wall.enabled", w.enabled);
     w.disk_diameter = cfg.get_double("wall.disk_diameter", w.disk_diameter);
     w.disk_spacing = cfg.get_double("wall.disk_spacing", w.disk_spacing);
     w.speed = cfg.get_double("wall.speed", w.speed);

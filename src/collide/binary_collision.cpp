@@ -11,7 +11,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 dem::DemParams two_disk_box(dem::DemParams p) {
-    p.wall.enabled = false;
+    p.system.boundary = dem::BoundaryKind::periodic;
     p.system.n_particles = 2;
     const double box = 40.0;
     p.system.area_fraction = 2 * kPi / 4.0 / (box * box);
@@ -123,7 +123,7 @@ double wall_restitution(const dem::DemParams& params, double speed, int phases) 
     double sum = 0;
     for (int k = 0; k < phases; ++k) {
         dem::DemParams p = params;
-        p.wall.enabled = true;
+        p.system.boundary = dem::BoundaryKind::walls;
         p.wall.speed = 0.0; // wall at rest: a pure normal hit on one wall disk
         p.system.n_particles = 2;
         p.system.channel_width = 20.0;

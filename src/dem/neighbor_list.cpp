@@ -29,7 +29,10 @@ void NeighborList::bin(const std::vector<double>& x, const std::vector<double>& 
     ncx_ = static_cast<int>(std::floor(box.lx / cutoff));
     ncy_ = static_cast<int>(std::floor(box.ly / cutoff));
     ly_ = box.ly;
+    lx_ = box.lx;
     periodic_y_ = box.periodic_y;
+    sheared_ = box.sheared;
+    offset_ = box.offset;
     all_pairs_ = ncx_ < 3 || ncy_ < 3; // tiny box
     if (all_pairs_) return;
     // Counting sort of particles into cells.
@@ -59,6 +62,30 @@ void NeighborList::bin(const std::vector<double>& x, const std::vector<double>& 
     fill.assign(cell_start_.begin(), cell_start_.end() - 1);
     for (std::int32_t i = 0; i < n; ++i)
         cell_items_[fill[cell_of_[i]]++] = i;
+}
+
+void NeighborList::cells_within(double x, double y, double reach_x, std::vector<int>& out) const {
+    out.clear();
+    if (all_pairs_) {
+        out.push_back(0);
+        return;
+    }
+    const int c = cell_of(x, y), cy = c / ncx_;
+    for (int oy = -1; oy <= 1; ++oy) {
+        int yy = cy + oy;
+        double xs = x;
+        if (yy < 0 || yy >= ncy_) {
+            if (!periodic_y_) continue;
+            yy += yy < 0 ? ncy_ : -ncy_;
+            if (sheared_) xs += oy > 0 ? -offset_ : offset_;
+        }
+        const int c0 = static_cast<int>(std::floor((xs - reach_x) / cwx_));
+        const int c1 = static_cast<int>(std::floor((xs + reach_x) / cwx_));
+        for (int cc = c0; cc <= c1 && cc < c0 + ncx_; ++cc)
+            out.push_back(yy * ncx_ + ((cc % ncx_) + ncx_) % ncx_);
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
 }
 
 void NeighborList::build(const std::vector<double>& x, const std::vector<double>& y, const Box& box,
@@ -91,9 +118,39 @@ void NeighborList::build(const std::vector<double>& x, const std::vector<double>
                 rsy.resize(grown);
             }
         };
+        // Lees-Edwards: the image of k above (below) the box is shifted by +offset (-offset)
+        // in x; shift_x holds the whole x shift at the build (the offset moves on: the
+        // engines take the minimum image with the current offset).
+        auto test_sheared = [&](std::int32_t i, const std::int32_t* cand, std::int32_t count) {
+            const double xi = x[i], yi = y[i];
+            std::int32_t* __restrict oj = rj.data();
+            double* __restrict osx = rsx.data();
+            double* __restrict osy = rsy.data();
+            std::size_t e = end;
+            for (std::int32_t t = 0; t < count; ++t) {
+                const std::int32_t k = cand[t];
+                double dx = xi - x[k];
+                double dy = yi - y[k];
+                const double sy = dy > half_ly ? -ly : (dy < -half_ly ? ly : 0.0);
+                const double so = dy > half_ly ? -box.offset : (dy < -half_ly ? box.offset : 0.0);
+                dx += so;
+                const double sx = so - lx * std::nearbyint(dx / lx);
+                dx += sx - so;
+                dy += sy;
+                oj[e] = k;
+                osx[e] = sx;
+                osy[e] = sy;
+                e += static_cast<std::size_t>((k > i) & (dx * dx + dy * dy < cut2));
+            }
+            end = e;
+        };
         // Candidates k of particle i into rj/rsx/rsy from `end`, kept where k > i and within
         // the cutoff (the image shift as in the all-pairs path: |d + s| <= l/2).
         auto test = [&](std::int32_t i, const std::int32_t* cand, std::int32_t count) {
+            if (box.sheared) {
+                test_sheared(i, cand, count);
+                return;
+            }
             const double xi = x[i], yi = y[i];
             std::int32_t* __restrict oj = rj.data();
             double* __restrict osx = rsx.data();
@@ -146,6 +203,19 @@ void NeighborList::build(const std::vector<double>& x, const std::vector<double>
                     if (yy < 0 || yy >= ncy) {
                         if (!periodic_y) continue;
                         yy += yy < 0 ? ncy : -ncy;
+                        if (box.sheared) {
+                            // Across the sliding seam: k's image is at x_k +- offset, so the
+                            // columns within the cutoff of x_i -+ offset (at most three).
+                            const double xs = x[i] + (oy > 0 ? -box.offset : box.offset);
+                            const int c0 = static_cast<int>(std::floor((xs - cutoff) / cwx_));
+                            const int c1 = static_cast<int>(std::floor((xs + cutoff) / cwx_));
+                            const int row = yy * ncx;
+                            for (int cc = c0; cc <= c1; ++cc) {
+                                const int xx = ((cc % ncx) + ncx) % ncx;
+                                gather(cell_start_[row + xx], cell_start_[row + xx + 1]);
+                            }
+                            continue;
+                        }
                     }
                     // The row's three cells as item ranges: one range away from the x seam
                     // (the cells are consecutive).

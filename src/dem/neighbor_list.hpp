@@ -2,16 +2,13 @@
 // Cell list + Verlet list with a skin (half list, i < j, j ascending for each i) and the
 // per-pair contact history stored beside each pair.  The history is carried across rebuilds
 // by merging the old and new sorted lists, so the force loop never looks anything up.
+#include "dem/boundary.hpp"
+
 #include <algorithm>
 #include <cstdint>
 #include <vector>
 
 namespace gs::dem {
-
-struct Box {
-    double lx = 0, ly = 0;   // x periodic on [0, lx); y on [-ly/2, ly/2]
-    bool periodic_y = false; // no walls: periodic in y as well
-};
 
 struct NeighborList {
     // CSR: pairs of particle i are [start[i], start[i+1]).
@@ -63,6 +60,10 @@ struct NeighborList {
         }
         return count;
     }
+    // Lees-Edwards re-anchoring: the cells holding every build position within reach_x in x
+    // and one cell height in y of (x, y) (x in [0, lx), y in the box), the rows across the
+    // sliding seam shifted by the build's offset; deduplicated, into out.
+    void cells_within(double x, double y, double reach_x, std::vector<int>& out) const;
     // f(k) for the particles of cell c, ascending.
     template <class F>
     void for_each_in_cell(int c, F&& f) const {
@@ -83,8 +84,10 @@ struct NeighborList {
 
   private:
     int ncx_ = 0, ncy_ = 0, n_ = 0;
-    double cwx_ = 1, cwy_ = 1, ly_ = 0;
+    double cwx_ = 1, cwy_ = 1, ly_ = 0, lx_ = 0;
     bool periodic_y_ = false, all_pairs_ = true;
+    bool sheared_ = false;
+    double offset_ = 0; // Lees-Edwards offset of the build
     std::vector<std::int32_t> cell_start_, cell_items_, cell_of_, cell_y_;
     std::vector<std::int32_t> new_start_, new_j_;
     std::vector<double> new_sx_, new_sy_;

@@ -5,6 +5,18 @@
 
 namespace gs::dem {
 
+const char* to_string(BoundaryKind k) {
+    switch (k) {
+    case BoundaryKind::walls:
+        return "walls";
+    case BoundaryKind::periodic:
+        return "periodic";
+    case BoundaryKind::lees_edwards:
+        return "lees_edwards";
+    }
+    return "?";
+}
+
 std::vector<std::string> validate_and_derive(DemParams& p) {
     std::vector<std::string> err;
     auto& s = p.system;
@@ -30,9 +42,24 @@ std::vector<std::string> validate_and_derive(DemParams& p) {
         err.push_back(fmt::format("contact.eta_n: overdamped contact (eta_n^2 = {} >= 2 k_n = {})",
                                   c.eta_n * c.eta_n, 2 * c.k_n));
     if (!(p.dt > 0)) err.push_back(fmt::format("run.dt: must be positive (got {})", p.dt));
+    const bool walls = s.boundary == BoundaryKind::walls;
+    if (!std::isfinite(s.shear_rate))
+        err.push_back(fmt::format("system.shear_rate: must be finite (got {})", s.shear_rate));
+    else if (s.boundary == BoundaryKind::lees_edwards && !(s.shear_rate >= 0))
+        err.push_back(fmt::format("system.shear_rate: must not be negative (got {}; the sign "
+                                  "of the flow is u_x = +shear_rate y)",
+                                  s.shear_rate));
+    else if (s.boundary != BoundaryKind::lees_edwards && s.shear_rate != 0)
+        err.push_back(fmt::format("system.shear_rate: only a Lees-Edwards box is sheared by its "
+                                  "boundary (system.boundary = \"{}\"{})",
+                                  to_string(s.boundary),
+                                  walls ? "; the walls move at wall.speed" : ""));
+    if (!(s.aspect_ratio > 0 && s.aspect_ratio <= 1e4))
+        err.push_back(
+            fmt::format("system.aspect_ratio: must lie in (0, 1e4] (got {})", s.aspect_ratio));
     if (err.empty()) {
         const double tc =
-            std::min(contact_duration(c, 2.0), p.wall.enabled ? contact_duration(c, 1.0) : 1e300);
+            std::min(contact_duration(c, 2.0), walls ? contact_duration(c, 1.0) : 1e300);
         if (p.dt > 0.1 * tc)
             err.push_back(fmt::format(
                 "run.dt: {} is larger than a tenth of the contact duration ({:.4g})", p.dt, tc));
@@ -50,7 +77,7 @@ std::vector<std::string> validate_and_derive(DemParams& p) {
     if (p.init.max_attempts < 1) err.push_back("init.max_attempts: must be at least 1");
     if (p.threads < 1)
         err.push_back(fmt::format("run.threads: must be at least 1 (got {})", p.threads));
-    if (p.wall.enabled) {
+    if (walls) {
         if (!(s.channel_width > 2 * s.diameter))
             err.push_back(fmt::format("system.channel_width: must exceed 2 diameters (got {})",
                                       s.channel_width));
@@ -70,7 +97,7 @@ std::vector<std::string> validate_and_derive(DemParams& p) {
     const double pi = 3.14159265358979323846;
     const double particle_area =
         static_cast<double>(s.n_particles) * pi * s.diameter * s.diameter / 4;
-    if (p.wall.enabled) {
+    if (walls) {
         // nu_bar = N (pi sigma^2 / 4) / (L_x Delta)
         s.box_ly = s.channel_width;
         s.box_lx = particle_area / (s.area_fraction * s.channel_width);
@@ -79,7 +106,22 @@ std::vector<std::string> validate_and_derive(DemParams& p) {
                 "system.n_particles: channel length L_x = {:.3g} is shorter than 4 wall disks",
                 s.box_lx));
     } else {
-        s.box_lx = s.box_ly = std::sqrt(particle_area / s.area_fraction);
+        // nu_bar = N (pi sigma^2 / 4) / (L_x L_y), L_x = aspect_ratio L_y
+        if (s.aspect_ratio == 1.0) {
+            s.box_lx = s.box_ly = std::sqrt(particle_area / s.area_fraction);
+        } else {
+            s.box_ly = std::sqrt(particle_area / (s.area_fraction * s.aspect_ratio));
+            s.box_lx = s.aspect_ratio * s.box_ly;
+        }
+        // The cell list needs three cells across each periodic direction (a pair is then
+        // within the cutoff through one image only).
+        const double stencil = 3 * (s.diameter + p.neighbor.skin);
+        if (s.box_lx < stencil || s.box_ly < stencil)
+            err.push_back(fmt::format(
+                "system.n_particles: the box L_x x L_y = {:.4g} x {:.4g} is narrower than the "
+                "neighbour stencil, 3 (sigma + neighbor.skin) = {:.4g} (more particles, a lower "
+                "area fraction or an aspect ratio nearer 1)",
+                s.box_lx, s.box_ly, stencil));
     }
     return err;
 }

@@ -9,8 +9,16 @@
 
 namespace gs::dem {
 
+// The boundary of the box (docs/dem.md, "Boundaries"); each kind is one type in
+// dem/boundary.hpp, used by both engines.
+enum class BoundaryKind {
+    walls,        // the paper's channel: periodic in x, bumpy walls at y = +-Delta/2
+    periodic,     // periodic in x and y: the homogeneous cooling state
+    lees_edwards, // periodic in x, sliding images above and below: uniform shear flow
+};
+const char* to_string(BoundaryKind k);
+
 struct WallParams {
-    bool enabled = true;        // false: periodic in y too (tests, equilibrium gas)
     double disk_diameter = 1.0; // fixed wall disks ("bumpy" wall), PAPER-NOTES 2
     double disk_spacing = 1.0;  // requested centre spacing; adjusted so L_x / spacing is an integer
     double speed = 1.0;         // |U/2|: top wall moves at +speed, bottom at -speed
@@ -19,11 +27,17 @@ struct WallParams {
 };
 
 struct SystemParams {
+    BoundaryKind boundary = BoundaryKind::walls;
     std::int64_t n_particles = 5000;
-    double channel_width = 180.0; // Delta: distance between the wall-disk centre lines
-    double area_fraction = 0.121; // nu_bar = N (pi sigma^2/4) / (L_x Delta)
-    double box_lx = 0;            // derived (or, without walls, L_x = L_y)
-    double box_ly = 0;            // = channel_width
+    double channel_width = 180.0; // Delta: distance between the wall-disk centre lines (walls)
+    double area_fraction = 0.121; // nu_bar = N (pi sigma^2/4) / (L_x L_y)
+    // Boxes (periodic, Lees-Edwards): L_x / L_y; the size follows from N and nu_bar.
+    double aspect_ratio = 1.0;
+    // Lees-Edwards: the images above (below) the box slide at +(-) shear_rate L_y in x, so
+    // that the uniform shear flow is u_x = shear_rate y.
+    double shear_rate = 0.0;
+    double box_lx = 0; // derived
+    double box_ly = 0; // derived: channel_width with walls
     double diameter = 1.0;
     double mass = 1.0;
     double inertia = 0.125; // I = m sigma^2 / 8 (a disk)

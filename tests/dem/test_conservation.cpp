@@ -12,7 +12,7 @@ namespace {
 
 dem::DemParams periodic_gas(int n, double nu, double theta, std::uint64_t seed) {
     dem::DemParams p;
-    p.wall.enabled = false;
+    p.system.boundary = dem::BoundaryKind::periodic;
     p.system.n_particles = n;
     p.system.area_fraction = nu;
     p.init.theta = theta;

@@ -242,7 +242,7 @@ TEST(Reanchoring, EveryTouchingPairIsListedInAPeriodicBox) {
     auto p = paper(true, 9);
     p.system.n_particles = 1000;
     p.system.channel_width = 50;
-    p.wall.enabled = false;
+    p.system.boundary = dem::BoundaryKind::periodic;
     p.neighbor.reanchor_fraction = 0.5;
     const ListedCounts c = check_touching_pairs_listed(p, 800);
     EXPECT_GT(c.reanchors, 100);

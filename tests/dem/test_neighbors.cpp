@@ -68,7 +68,7 @@ TEST(NeighborList, FindsExactlyTheBruteForceContacts) {
     for (double nu : {0.05, 0.3, 0.45}) {
         for (bool walls : {true, false}) {
             auto p = channel(nu, 11);
-            p.wall.enabled = walls;
+            p.system.boundary = walls ? dem::BoundaryKind::walls : dem::BoundaryKind::periodic;
             if (nu > 0.4) p.init.max_attempts = 100000;
             dem::Simulation sim(p);
             std::size_t seen = 0;

@@ -9,7 +9,7 @@ namespace gs::test {
 
 inline dem::DemParams few_body_params(int n, double box = 40.0) {
     dem::DemParams p;
-    p.wall.enabled = false;
+    p.system.boundary = dem::BoundaryKind::periodic;
     p.system.n_particles = n;
     // area fraction chosen so that the square box has side `box`
     p.system.area_fraction = n * 3.14159265358979323846 / 4.0 / (box * box);

@@ -29,7 +29,7 @@ inline EquilibriumPressure measure_equilibrium_pressure(int n, double nu, double
                                                         double t_equilibrate, double t_measure,
                                                         int sample_every, std::uint64_t seed) {
     dem::DemParams p;
-    p.wall.enabled = false;
+    p.system.boundary = dem::BoundaryKind::periodic;
     p.system.n_particles = n;
     p.system.area_fraction = nu;
     p.contact.k_n = k_n;

@@ -1,4 +1,4 @@
-// Lazy free flight (docs/dem.md, "Lazy free flight").
+// The lazy free-flight engine (docs/dem.md, "Lazy free flight").
 //
 // Under 1 % of the disks touch another at an instant.  A disk that has felt no force for
 // three force passes has a_n = a_{n-1} = 0 and v_n = v_{n-1}, so AB2 moves it by the same
@@ -12,10 +12,12 @@
 //    found touching is woken at that step (before any force acts on it);
 //  - a pair of two free disks moves rigidly, so the step at which it may first touch is
 //    solved from |d + k w| = sigma (inflated by 1e-6 and taken two steps early, which covers
-//    the rounding); both are woken then;
+//    the rounding); both are woken then.  Across a Lees-Edwards boundary w includes the
+//    sliding of the image, b U dt per step;
 //  - a free disk within reach of a wall row is woken by the wall pass (the rows are few);
-//  - the Verlet list stays valid: each free disk's displacement is |dx| k, so the step at
-//    which it could have moved skin/2 is known in advance; the list is rebuilt by then.
+//  - the Verlet list stays valid: each free disk's displacement is |dx| k (about its sheared
+//    build position under Lees-Edwards), so the step at which it could have moved skin/2 is
+//    known in advance; the list is rebuilt (or the disk re-anchored) by then.
 // The only difference from the sweep is the rounding of x_a + k dx against k additions of dx
 // (1e-16 relative), which tests/dem/test_free_flight.cpp bounds.
 #include "dem/simulation.hpp"
@@ -29,6 +31,7 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace gs::dem {
 
@@ -74,33 +77,238 @@ void for_blocks(int threads, Index n, F&& f) {
     }
 }
 
-} // namespace
+class LazyEngine final : public Engine {
+  public:
+    explicit LazyEngine(const DemParams& p) : Engine(p) {}
 
-double Simulation::free_x(std::int32_t i, std::int64_t step) const {
+    void advance(std::int64_t steps) override {
+        std::visit(
+            [&](auto& b) {
+                if (arrays_changed_ || records_.size() != s_.size())
+                    load_records(); // (where the arrays were changed from outside)
+                for (const std::int32_t i : active_list_)
+                    mark_dirty(i);
+                for (std::int64_t k = 0; k < steps; ++k)
+                    advance_lazy(b);
+                flush_records();
+            },
+            boundary_);
+    }
+
+    void reset_history() override {
+        std::visit(
+            [&](auto& b) {
+                reset_common();
+                reset_lazy(); // (the state moves into the records)
+                rebuild_lazy(b);
+                first_step_ = true;
+                const RecordsAccess v = records();
+                const auto n = static_cast<std::int32_t>(s_.size());
+                for (std::int32_t i = 0; i < n; ++i)
+                    v.ax(i) = v.ay(i) = v.alpha(i) = 0.0;
+                compute_forces(b);
+                save_ab2_history(v);
+                full_flush_ = true;
+                flush_records();
+                sync_positions();
+                finish_reset();
+            },
+            boundary_);
+    }
+
+    void sync_positions() const override {
+        std::visit([&](const auto& b) { sync_positions_with(b); }, boundary_);
+    }
+    void arrays_changed() override { arrays_changed_ = true; }
+    std::int64_t active_count() const override {
+        return static_cast<std::int64_t>(active_list_.size());
+    }
+    std::int64_t integrated_particle_steps() const override { return integrated_particle_steps_; }
+    std::int64_t reanchors() const override { return reanchors_; }
+    std::int64_t reanchored_since_rebuild() const override {
+        return static_cast<std::int64_t>(reanchored_.size());
+    }
+
+  private:
+    template <class B>
+    void advance_lazy(B& b);
+    template <class B>
+    void integrate_active(B& b);
+    template <class B>
+    void pair_forces_active(const B& b);
+    template <class B>
+    void compute_forces(B& b);
+    template <class B>
+    void rebuild_lazy(B& b);
+    // The full neighbour list from the half list; with `predictions`, also the wakes of every
+    // listed pair of free disks that may touch before the next rebuild, in disk order.
+    template <class B>
+    void build_full_list(const B& b, std::vector<std::pair<Wake, std::int64_t>>* predictions);
+    template <class B>
+    void wake(const B& b, std::int32_t i, std::int64_t step);
+    // Re-anchoring (docs/dem.md, "Re-anchoring"): the disk i, about to leave its skin/2,
+    // takes its current position as its build position; its pairs within the cutoff of it
+    // that the list lacks are added.  The step at which a free disk must be re-anchored.
+    template <class B>
+    void reanchor(B& b, std::int32_t i, std::int64_t step);
+    void schedule_reanchor(std::int32_t i, std::int64_t step);
+    void rebuild_extra_adjacency();
+    void add_extra_entry(std::int32_t a, std::int32_t b, std::int32_t q);
+    template <class B>
+    void place_reanchored(const B& b, std::int32_t i); // (into the cell of its build position)
+    void merge_woken(std::size_t first);
+    void prefetch_state(std::int32_t i) const;
+    // Step at which the free disks i and j (positions at `step`) may first touch, or -1.
+    template <class B>
+    std::int64_t predict_touch(const B& b, std::int32_t i, std::int32_t j, std::int64_t step,
+                               double xi, double yi, double xj, double yj) const;
+    void schedule(const Wake& w, std::int64_t at);
+    double free_x(std::int32_t i, std::int64_t step) const;
+    template <class B>
+    double free_y(std::int32_t i, std::int64_t step) const;
+    template <class B>
+    void sync_positions_with(const B& b) const;
+    // Lees-Edwards: the displacement per step of a free disk about the shear of its build
+    // position, and the rate at which its allowed distance shrinks (half_skin_now), summed:
+    // the "speed" that sets the step at which it must be re-anchored.
+    template <class B>
+    double skin_speed(const B& b, double hx, double hy, double yb) const;
+    // A free disk (Lees-Edwards) that left the box replaced by its image: anchor, u_x, step.
+    void wrap_free_sheared(const LeesEdwardsBoundary& b, std::int32_t i);
+    // The lazy engine keeps the state in records_ (dem/state_access.hpp).  At the end of
+    // advance() the records of the disks that were active are copied to s_ (all of them after
+    // a spatial sort): velocities, spins and AB2 history in s_ are then current, as with the
+    // sweep; the positions of free disks are filled in by sync_positions().  The records are
+    // read from s_ where it was changed from outside or restored (load_records).
+    void flush_records();
+    void load_records();
+    void mark_dirty(std::int32_t i) {
+        if (!dirty_flag_[i]) {
+            dirty_flag_[i] = 1;
+            dirty_.push_back(i);
+        }
+    }
+    void reset_lazy();
+    RecordsAccess records() { return {records_.data()}; }
+    void permute_engine(const std::vector<std::int32_t>& perm) override {
+        // The state is in the records; the arrays hold only the positions, for the build
+        // (the rest is copied from the records at the end of advance()).
+        permute_into(records_, perm, sort_scratch_records_);
+        permute_into(free_, perm, sort_scratch_free_);
+        permute_into(s_.x, perm, sort_scratch_double_);
+        permute_into(s_.y, perm, sort_scratch_double_);
+        full_flush_ = true;
+    }
+    void before_save() const override;
+    void save_engine(core::ByteWriter& w) const override;
+    void load_engine(core::ByteReader& r) override;
+
+    // Lazy free flight state.
+    std::vector<std::int32_t> active_list_;        // the active disks, ascending
+    std::vector<std::int32_t> woken_;              // woken during the current force pass
+    std::vector<std::int32_t> thread_split_disks_; // (contact pass) each block's first disk
+    // What a pair check needs of a free disk, in one cache line.
+    struct alignas(64) FreeState {
+        double x, y;   // anchor: position at step `step`
+        double hx, hy; // displacement per step
+        double xb, yb; // build position (the frame of the drifting coordinates)
+        std::int64_t step;
+        std::uint32_t generation; // bumped when the disk becomes free
+        std::uint8_t active;      // 1: integrated step by step
+        std::uint8_t pad[3];      // explicit: checkpoints hold no indeterminate bytes
+    };
+    std::vector<FreeState> free_;
+    std::vector<std::int32_t> touching_prev_; // half-list slots touching at the last pass
+    std::vector<std::uint8_t> active_status_; // integrate_active's per-slot marks
+    // The full neighbour list (both directions): partner and the pair's half-list slot.
+    struct FullEntry {
+        std::int32_t j, q;
+    };
+    std::vector<std::int32_t> full_start_;
+    std::vector<FullEntry> full_;
+    std::vector<std::vector<Wake>> calendar_; // bucket k: wakes due at step calendar_base_ + k
+    std::int64_t calendar_base_ = 0;
+    std::int64_t rebuild_due_ = 0; // the free disks may have moved skin/2 by this step
+    std::int64_t integrated_particle_steps_ = 0;
+    double build_offset_ = 0; // Lees-Edwards offset at the last rebuild (the list's cells)
+    mutable std::int64_t synced_step_ = -1;
+    // One record per disk (dem/state_access.hpp); the disks whose records changed since the
+    // last flush_records(), or all of them (full_flush_).
+    std::vector<DiskRecord> records_;
+    std::vector<std::uint8_t> dirty_flag_;
+    std::vector<std::int32_t> dirty_;
+    bool full_flush_ = false;
+    bool arrays_changed_ = false; // s_ was handed out for changes (mutable_particles)
+    std::vector<PairRecord> lazy_records_;
+    std::vector<std::pair<Wake, std::int64_t>> predicted_; // a rebuild's predicted wakes
+    std::vector<std::int32_t> full_fill_;                  // build_full_list's cursors
+    std::vector<FreeState> sort_scratch_free_;
+    std::vector<DiskRecord> sort_scratch_records_;
+    std::vector<std::pair<std::int32_t, std::int64_t>> pending_wakes_; // (partner, step)
+    // Re-anchoring: the disks re-anchored since the last rebuild (their cells in the list's
+    // grid are stale), the re-anchors left before the next one forces a rebuild, the active
+    // disks found past skin/2 at this step, and the pairs added since the rebuild, per disk
+    // (a linked list into extra_full_, -1 ends it).
+    std::vector<std::int32_t> reanchored_;
+    std::vector<std::uint8_t> reanchored_flag_;
+    // ... and where they are now: the re-anchored disks of each of the list's cells, a linked
+    // list from reanchor_head_[cell] through reanchor_next_ (-1 ends it).
+    std::vector<std::int32_t> reanchor_head_, reanchor_next_, reanchor_cell_, reanchor_found_;
+    std::vector<int> reanchor_cells_;
+    std::int64_t reanchor_budget_ = 0, reanchors_ = 0;
+    std::vector<std::int32_t> exceeded_, reanchor_now_;
+    std::vector<std::pair<std::int64_t, std::int32_t>> triggers_; // (step, disk) at a rebuild
+    std::vector<std::int32_t> trigger_k_, trigger_count_;
+    struct ExtraEntry {
+        std::int32_t j, q, next;
+    };
+    std::vector<std::int32_t> extra_head_;
+    std::vector<ExtraEntry> extra_full_;
+};
+
+double LazyEngine::free_x(std::int32_t i, std::int64_t step) const {
     const FreeState& f = free_[i];
     const double x = f.x + static_cast<double>(step - f.step) * f.hx;
     // The image nearest to the build position: the frame in which active disks drift.
     return nearest_image(x, f.xb, box_.lx);
 }
 
-double Simulation::free_y(std::int32_t i, std::int64_t step) const {
+template <class B>
+double LazyEngine::free_y(std::int32_t i, std::int64_t step) const {
     const FreeState& f = free_[i];
     const double y = f.y + static_cast<double>(step - f.step) * f.hy;
-    return box_.periodic_y ? nearest_image(y, f.yb, box_.ly) : y;
+    // (Under Lees-Edwards a disk is replaced by its image only with its x and u_x: at a
+    // rebuild.)
+    if constexpr (B::periodic_y && !B::sheared) return nearest_image(y, f.yb, box_.ly);
+    return y;
 }
 
-void Simulation::sync_positions() const {
-    if (!p_.lazy_free_flight || synced_step_ == step_ || free_.size() != s_.size()) return;
+template <class B>
+double LazyEngine::skin_speed(const B& b, double hx, double hy, double yb) const {
+    if constexpr (!B::sheared) {
+        (void)b;
+        (void)yb;
+        return std::sqrt(hx * hx + hy * hy);
+    } else {
+        const double dt = p_.dt;
+        const double ux = hx - b.shear_rate * yb * dt;
+        return std::sqrt(ux * ux + hy * hy) + 0.25 * cutoff_ * b.shear_rate * dt;
+    }
+}
+
+template <class B>
+void LazyEngine::sync_positions_with(const B&) const {
+    if (synced_step_ == step_ || free_.size() != s_.size()) return;
     const auto n = static_cast<std::int32_t>(s_.size());
     for (std::int32_t i = 0; i < n; ++i)
         if (!free_[i].active) {
             s_.x[i] = free_x(i, step_);
-            s_.y[i] = free_y(i, step_);
+            s_.y[i] = free_y<B>(i, step_);
         }
     synced_step_ = step_;
 }
 
-void Simulation::flush_records() {
+void LazyEngine::flush_records() {
     auto copy = [&](std::int32_t i) {
         DiskRecord& r = records_[i];
         // (A free disk's position is filled in by sync_positions.)
@@ -129,7 +337,7 @@ void Simulation::flush_records() {
     synced_step_ = -1; // (the active disks' positions are current; the free ones' are not)
 }
 
-void Simulation::load_records() {
+void LazyEngine::load_records() {
     const std::size_t n = s_.size();
     const bool fresh = records_.size() != n;
     core::reserve_huge_pages(records_, n); // (read at scattered indices)
@@ -148,7 +356,7 @@ void Simulation::load_records() {
     arrays_changed_ = false;
 }
 
-void Simulation::reset_lazy() {
+void LazyEngine::reset_lazy() {
     const std::size_t n = s_.size();
     FreeState active{};
     active.step = step_;
@@ -176,7 +384,9 @@ void Simulation::reset_lazy() {
         r.forced = step_; // every disk takes the full AB2 path for the first steps
 }
 
-void Simulation::build_full_list(std::vector<std::pair<Wake, std::int64_t>>* predictions) {
+template <class B>
+void LazyEngine::build_full_list(const B& b,
+                                 std::vector<std::pair<Wake, std::int64_t>>* predictions) {
     const auto n = static_cast<std::int32_t>(s_.size());
     // Row of disk x: its lower partners (pairs listed under them) ascending, then its own
     // half-list row.  On the threads (blocks of disks) for large systems: a lower partner's
@@ -225,7 +435,7 @@ void Simulation::build_full_list(std::vector<std::pair<Wake, std::int64_t>>* pre
                 full_[bump(fill[k], 1)] = {i, q};
                 if (!i_free || free_[k].active) continue;
                 const std::int64_t touch =
-                    predict_touch(i, k, step_, s_.x[i], s_.y[i], s_.x[k], s_.y[k]);
+                    predict_touch(b, i, k, step_, s_.x[i], s_.y[i], s_.x[k], s_.y[k]);
                 if (touch < 0) continue;
                 predicted.push_back({{i, k, free_[i].generation, free_[k].generation},
                                      std::max(step_, touch - kWakeMargin)});
@@ -250,7 +460,7 @@ void Simulation::build_full_list(std::vector<std::pair<Wake, std::int64_t>>* pre
     rebuild_extra_adjacency();
 }
 
-void Simulation::add_extra_entry(std::int32_t a, std::int32_t b, std::int32_t q) {
+void LazyEngine::add_extra_entry(std::int32_t a, std::int32_t b, std::int32_t q) {
     const auto e = static_cast<std::int32_t>(extra_full_.size());
     extra_full_.push_back({b, q, extra_head_[a]});
     extra_head_[a] = e;
@@ -258,7 +468,7 @@ void Simulation::add_extra_entry(std::int32_t a, std::int32_t b, std::int32_t q)
     extra_head_[b] = e + 1;
 }
 
-void Simulation::rebuild_extra_adjacency() {
+void LazyEngine::rebuild_extra_adjacency() {
     extra_head_.assign(s_.size(), -1);
     extra_full_.clear();
     const std::size_t rows = nl_.row_pairs();
@@ -266,16 +476,25 @@ void Simulation::rebuild_extra_adjacency() {
         add_extra_entry(nl_.extra_i[e], nl_.j[rows + e], static_cast<std::int32_t>(rows + e));
 }
 
-void Simulation::place_reanchored(std::int32_t i) {
-    double x = wrap(free_[i].xb, box_.lx), y = free_[i].yb;
-    if (box_.periodic_y) y = wrap(y + 0.5 * box_.ly, box_.ly) - 0.5 * box_.ly;
+template <class B>
+void LazyEngine::place_reanchored(const B& b, std::int32_t i) {
+    double x = free_[i].xb, y = free_[i].yb;
+    if constexpr (B::sheared) {
+        // (The build point in the frame of the list's build: its image in the box then.)
+        const int image = b.image_of(y);
+        y -= image * box_.ly;
+        x -= image * build_offset_;
+    } else if constexpr (B::periodic_y) {
+        y = b.wrap_y(y);
+    }
+    x = wrap(x, box_.lx);
     const int c = nl_.cell_of(x, y);
     reanchor_cell_[i] = c;
     reanchor_next_[i] = reanchor_head_[c];
     reanchor_head_[c] = i;
 }
 
-void Simulation::schedule_reanchor(std::int32_t i, std::int64_t step) {
+void LazyEngine::schedule_reanchor(std::int32_t i, std::int64_t step) {
     schedule({i, -1, free_[i].generation, 0}, step);
 }
 
@@ -287,18 +506,26 @@ void Simulation::schedule_reanchor(std::int32_t i, std::int64_t step) {
 // position).  Both members then again stay within skin/2 of theirs, and the argument holds.
 // The candidates are found in the list's cells (build positions), except the disks
 // re-anchored since the build, whose cells are stale: they are checked one by one.
-void Simulation::reanchor(std::int32_t i, std::int64_t step) {
+// Under Lees-Edwards the build positions are sheared with the flow, b_k + shear_rate b_ky t
+// e_x (t since the rebuild); a re-anchored disk's build position is stored as the point that
+// the shear carries to p now (docs/dem.md, "Verlet list under shear").
+template <class B>
+void LazyEngine::reanchor(B& b, std::int32_t i, std::int64_t step) {
     ++reanchors_;
     FreeState& f = free_[i];
     const bool active = f.active != 0;
     const double px = active ? records_[i].x : free_x(i, step);
-    const double py = active ? records_[i].y : free_y(i, step);
+    const double py = active ? records_[i].y : free_y<B>(i, step);
+    // x drift of a build position per unit y since the rebuild (Lees-Edwards)
+    double shear_shift = 0;
+    if constexpr (B::sheared)
+        shear_shift = b.shear_rate * static_cast<double>(step - build_step_) * p_.dt;
     // (The frame of the positions is kept: px is within skin/2 of the old build position.)
-    f.xb = px;
+    f.xb = B::sheared ? px - shear_shift * py : px;
     f.yb = py;
     if (active) {
-        records_[i].xb = px;
-        records_[i].yb = py;
+        records_[i].xb = f.xb;
+        records_[i].yb = f.yb;
     }
     const double lx = box_.lx, ly = box_.ly, half_lx = 0.5 * lx, half_ly = 0.5 * ly;
     const bool periodic_y = box_.periodic_y;
@@ -312,38 +539,63 @@ void Simulation::reanchor(std::int32_t i, std::int64_t step) {
     };
     auto consider = [&](std::int32_t k) {
         if (k == i) return;
-        double dx = px - free_[k].xb, dy = py - free_[k].yb;
-        dx -= lx * std::nearbyint(dx / lx);
-        if (periodic_y) dy -= ly * std::nearbyint(dy / ly);
-        if (dx * dx + dy * dy >= cut2 || listed(k)) return;
-        const std::int32_t a = std::min(i, k), b = std::max(i, k);
-        // The image shift of the pair in its build frames (contacts() adds it).
-        const double bx = free_[a].xb - free_[b].xb, by = free_[a].yb - free_[b].yb;
-        const double sx = bx > half_lx ? -lx : (bx < -half_lx ? lx : 0.0);
-        const double sy = periodic_y ? (by > half_ly ? -ly : (by < -half_ly ? ly : 0.0)) : 0.0;
-        const std::int32_t q = nl_.add_pair(a, b, sx, sy);
-        add_extra_entry(a, b, q);
+        double sx = 0, sy = 0;
+        if constexpr (B::sheared) {
+            double dx = px - (free_[k].xb + shear_shift * free_[k].yb), dy = py - free_[k].yb;
+            b.min_image(dx, dy); // (the images with the current offset)
+            if (dx * dx + dy * dy >= cut2 || listed(k)) return;
+        } else {
+            double dx = px - free_[k].xb, dy = py - free_[k].yb;
+            dx -= lx * std::nearbyint(dx / lx);
+            if (periodic_y) dy -= ly * std::nearbyint(dy / ly);
+            if (dx * dx + dy * dy >= cut2 || listed(k)) return;
+        }
+        const std::int32_t a = std::min(i, k), c = std::max(i, k);
+        if constexpr (!B::sheared) {
+            // The image shift of the pair in its build frames (kept with the pair).
+            const double bx = free_[a].xb - free_[c].xb, by = free_[a].yb - free_[c].yb;
+            sx = bx > half_lx ? -lx : (bx < -half_lx ? lx : 0.0);
+            sy = periodic_y ? (by > half_ly ? -ly : (by < -half_ly ? ly : 0.0)) : 0.0;
+        }
+        const std::int32_t q = nl_.add_pair(a, c, sx, sy);
+        add_extra_entry(a, c, q);
         if (active || free_[k].active) return; // (checked at every step from the active one)
         const std::int64_t touch =
-            predict_touch(i, k, step, px, py, free_x(k, step), free_y(k, step));
+            predict_touch(b, i, k, step, px, py, free_x(k, step), free_y<B>(k, step));
         if (touch >= 0)
             schedule({i, k, free_[i].generation, free_[k].generation},
                      std::max(step, touch - kWakeMargin));
     };
     double wx = wrap(px, lx), wy = py;
-    if (periodic_y) wy = wrap(py + half_ly, ly) - half_ly;
-    int cells[9];
-    const int nc = nl_.cells_near(wx, wy, cells);
-    for (int c = 0; c < nc; ++c)
-        nl_.for_each_in_cell(cells[c], [&](std::int32_t k) {
-            if (!reanchored_flag_[k]) consider(k);
-        });
-    // (The re-anchored ones by the cells of their new build positions, in index order.)
+    if constexpr (B::periodic_y && !B::sheared) wy = b.wrap_y(py);
     auto& found = reanchor_found_;
     found.clear();
-    for (int c = 0; c < nc; ++c)
-        for (std::int32_t k = reanchor_head_[cells[c]]; k >= 0; k = reanchor_next_[k])
-            found.push_back(k);
+    if constexpr (B::sheared) {
+        // The build positions within sigma + skin of p now lie within (sigma + skin)(1 +
+        // shear_rate t) in x of the point the shear carries to p (in the frame of the build).
+        const int image = b.image_of(py);
+        const double ty = py - image * ly;
+        const double tx = wrap(f.xb - image * build_offset_, lx);
+        nl_.cells_within(tx, ty, cutoff_ * (1.0 + shear_shift) + 1e-9, reanchor_cells_);
+        for (const int c : reanchor_cells_)
+            nl_.for_each_in_cell(c, [&](std::int32_t k) {
+                if (!reanchored_flag_[k]) consider(k);
+            });
+        for (const int c : reanchor_cells_)
+            for (std::int32_t k = reanchor_head_[c]; k >= 0; k = reanchor_next_[k])
+                found.push_back(k);
+    } else {
+        int cells[9];
+        const int nc = nl_.cells_near(wx, wy, cells);
+        for (int c = 0; c < nc; ++c)
+            nl_.for_each_in_cell(cells[c], [&](std::int32_t k) {
+                if (!reanchored_flag_[k]) consider(k);
+            });
+        // (The re-anchored ones by the cells of their new build positions, in index order.)
+        for (int c = 0; c < nc; ++c)
+            for (std::int32_t k = reanchor_head_[cells[c]]; k >= 0; k = reanchor_next_[k])
+                found.push_back(k);
+    }
     std::sort(found.begin(), found.end());
     for (const std::int32_t k : found)
         consider(k);
@@ -356,17 +608,21 @@ void Simulation::reanchor(std::int32_t i, std::int64_t step) {
             link = &reanchor_next_[*link];
         *link = reanchor_next_[i];
     }
-    place_reanchored(i);
+    place_reanchored(b, i);
     // Within reach of a wall row before the next rebuild: the wall pass checks it (in order).
-    const double wall_reach = 0.5 * (p_.system.diameter + p_.wall.disk_diameter) + p_.neighbor.skin;
-    if (p_.wall.enabled && std::fabs(wy) > half_ly - wall_reach) {
-        const auto it = std::lower_bound(near_wall_.begin(), near_wall_.end(), i);
-        if (it == near_wall_.end() || *it != i) near_wall_.insert(it, i);
+    if constexpr (B::kind == BoundaryKind::walls) {
+        const double wall_reach = b.reach + p_.neighbor.skin;
+        if (std::fabs(wy) > half_ly - wall_reach) {
+            auto& near = b.near;
+            const auto it = std::lower_bound(near.begin(), near.end(), i);
+            if (it == near.end() || *it != i) near.insert(it, i);
+        }
     }
     if (!active) { // (an active disk is checked at every step)
-        const double speed = std::sqrt(f.hx * f.hx + f.hy * f.hy);
+        const double speed = skin_speed(b, f.hx, f.hy, f.yb);
         if (speed > 0) {
-            const double k = std::floor(std::sqrt(half_skin2_) * (1.0 - 1e-9) / speed);
+            const double half = B::sheared ? half_skin_now(b, step) : std::sqrt(half_skin2_);
+            const double k = std::floor(half * (1.0 - 1e-9) / speed);
             if (k < static_cast<double>(rebuild_due_ - step))
                 schedule_reanchor(i,
                                   step + std::max<std::int64_t>(1, static_cast<std::int64_t>(k)));
@@ -374,28 +630,37 @@ void Simulation::reanchor(std::int32_t i, std::int64_t step) {
     }
 }
 
-std::int64_t Simulation::predict_touch(std::int32_t i, std::int32_t j, std::int64_t step, double xi,
-                                       double yi, double xj, double yj) const {
+template <class B>
+std::int64_t LazyEngine::predict_touch(const B& b, std::int32_t i, std::int32_t j,
+                                       std::int64_t step, double xi, double yi, double xj,
+                                       double yj) const {
     double dx = xi - xj, dy = yi - yj;
-    dx -= box_.lx * std::nearbyint(dx / box_.lx);
-    if (box_.periodic_y) dy -= box_.ly * std::nearbyint(dy / box_.ly);
-    const double wx = free_[i].hx - free_[j].hx,
-                 wy = free_[i].hy - free_[j].hy; // per-step change of d
+    double wx = free_[i].hx - free_[j].hx,
+           wy = free_[i].hy - free_[j].hy; // per-step change of d
+    if constexpr (B::sheared) {
+        // j seen through its image, which slides by b U dt per step
+        const int image = b.min_image(dx, dy);
+        wx -= b.image_velocity(image) * p_.dt;
+    } else {
+        (void)b;
+        dx -= box_.lx * std::nearbyint(dx / box_.lx);
+        if (box_.periodic_y) dy -= box_.ly * std::nearbyint(dy / box_.ly);
+    }
     const double sigma = p_.system.diameter * (1.0 + kInflate);
     const double c = dx * dx + dy * dy - sigma * sigma;
     if (c <= 0) return step;
-    const double b = dx * wx + dy * wy;
-    if (b >= 0) return -1; // receding (or at rest relative to each other)
+    const double bb = dx * wx + dy * wy;
+    if (bb >= 0) return -1; // receding (or at rest relative to each other)
     const double a = wx * wx + wy * wy;
-    const double disc = b * b - a * c;
-    if (disc <= 0) return -1;                    // passes by
-    const double k = c / (-b + std::sqrt(disc)); // first root of |d + k w| = sigma, stable form
+    const double disc = bb * bb - a * c;
+    if (disc <= 0) return -1;                     // passes by
+    const double k = c / (-bb + std::sqrt(disc)); // first root of |d + k w| = sigma, stable form
     const double horizon = static_cast<double>(rebuild_due_ - step + kWakeMargin + 1);
     if (!(k < horizon)) return -1; // after the next rebuild, which predicts again
     return step + static_cast<std::int64_t>(std::floor(k));
 }
 
-void Simulation::schedule(const Wake& w, std::int64_t at) {
+void LazyEngine::schedule(const Wake& w, std::int64_t at) {
     if (at >= rebuild_due_) return; // the rebuild at rebuild_due_ predicts again
     const auto slot = static_cast<std::size_t>(at - calendar_base_);
     calendar_[slot].push_back(w);
@@ -403,18 +668,19 @@ void Simulation::schedule(const Wake& w, std::int64_t at) {
 
 // Keeps the active list ascending after wakes appended from `first` on (few: a merge, not a
 // sort of the whole list).
-void Simulation::merge_woken(std::size_t first) {
+void LazyEngine::merge_woken(std::size_t first) {
     if (first >= active_list_.size()) return;
     const auto mid = active_list_.begin() + static_cast<std::ptrdiff_t>(first);
     std::sort(mid, active_list_.end());
     std::inplace_merge(active_list_.begin(), mid, active_list_.end());
 }
 
-void Simulation::wake(std::int32_t i, std::int64_t step) {
+template <class B>
+void LazyEngine::wake(const B&, std::int32_t i, std::int64_t step) {
     if (free_[i].active) return;
     DiskRecord& r = records_[i];
     r.x = free_x(i, step);
-    r.y = free_y(i, step);
+    r.y = free_y<B>(i, step);
     r.xb = free_[i].xb; // (the records of free disks are not updated at a rebuild)
     r.yb = free_[i].yb;
     // Free flight left a_n = a_{n-1} = 0 and v_{n-1} = v_n: the AB2 history of a free disk.
@@ -430,39 +696,49 @@ void Simulation::wake(std::int32_t i, std::int64_t step) {
     mark_dirty(i);
 }
 
-void Simulation::prefetch_state(std::int32_t i) const {
+void LazyEngine::prefetch_state(std::int32_t i) const {
     const char* r = reinterpret_cast<const char*>(&records_[i]);
     __builtin_prefetch(r);
     __builtin_prefetch(r + 64);
 }
 
-void Simulation::integrate_active() {
+template <class B>
+void LazyEngine::integrate_active(B& b) {
     const double dt = p_.dt;
     const double c1 = 1.5 * dt, c0 = 0.5 * dt;
     const std::int64_t n = step_;
     const std::int64_t quiet_before = n - 2;
-    const double half_skin2 = half_skin2_, half_skin = std::sqrt(half_skin2_);
     const double lx = box_.lx, half_lx = 0.5 * lx;
     const double ly = box_.ly, half_ly = 0.5 * ly;
-    const bool periodic_y = box_.periodic_y;
-    const double reach = 0.5 * (p_.system.diameter + p_.wall.disk_diameter);
     DiskRecord* rec = records_.data();
+    // The Verlet test at steps n (a disk going free) and n + 1 (after the update): the
+    // allowed distance from the build position (sheared under Lees-Edwards).
+    const double half_skin_n = half_skin_now(b, n);
+    const double half_skin_next = half_skin_now(b, n + 1);
+    const double half_skin2 = B::sheared ? half_skin_next * half_skin_next : half_skin2_;
+    const bool all_exceed = B::sheared && half_skin_next <= 0;
+    double shift_n = 0, shift_next = 0; // x drift of build positions per unit y
+    if constexpr (B::sheared) {
+        shift_n = b.shear_rate * static_cast<double>(n - build_step_) * dt;
+        shift_next = b.shear_rate * static_cast<double>(n + 1 - build_step_) * dt;
+    }
     // Separation from the build position (minimum image in the periodic directions).
-    auto moved = [&](const DiskRecord& r, double& dx, double& dy) {
+    auto moved = [&](const DiskRecord& r, double shift, double& dx, double& dy) {
         dx = r.x - r.xb;
         dy = r.y - r.yb;
+        if constexpr (B::sheared) dx -= shift * r.yb;
         if (dx > half_lx)
             dx -= lx;
         else if (dx < -half_lx)
             dx += lx;
-        if (periodic_y) {
+        if constexpr (B::periodic_y && !B::sheared) {
             if (dy > half_ly)
                 dy -= ly;
             else if (dy < -half_ly)
                 dy += ly;
         }
     };
-    // Adams-Bashforth 2, exactly as the sweep's full path (simulation.cpp); true when the
+    // Adams-Bashforth 2, exactly as the sweep's full path (sweep_engine.cpp); true when the
     // disk has now moved more than skin/2 since the build.
     auto update = [&](std::int32_t i) {
         DiskRecord& r = rec[i];
@@ -478,8 +754,8 @@ void Simulation::integrate_active() {
         r.alpha_prev = r.alpha;
         r.ax = r.ay = r.alpha = 0.0;
         double dx, dy;
-        moved(r, dx, dy);
-        return dx * dx + dy * dy > half_skin2;
+        moved(r, shift_next, dx, dy);
+        return all_exceed || dx * dx + dy * dy > half_skin2;
     };
     // Free flight from x_n for a disk quiet for three force passes, unless it is within
     // reach of a wall row or a predicted touch with a free disk is imminent.
@@ -488,10 +764,10 @@ void Simulation::integrate_active() {
         const DiskRecord& r = rec[i];
         const double hx = c1 * r.vx - c0 * r.vx;
         const double hy = c1 * r.vy - c0 * r.vy;
-        if (p_.wall.enabled) {
-            const double margin = reach + 2.0 * std::fabs(hy) + 1e-9;
-            if (std::fabs(r.y - walls_[0].y_line) < margin ||
-                std::fabs(r.y - walls_[1].y_line) < margin)
+        if constexpr (B::kind == BoundaryKind::walls) {
+            const double margin = b.reach + 2.0 * std::fabs(hy) + 1e-9;
+            if (std::fabs(r.y - b.rows[0].y_line) < margin ||
+                std::fabs(r.y - b.rows[1].y_line) < margin)
                 return false;
         }
         pending.clear();
@@ -499,7 +775,8 @@ void Simulation::integrate_active() {
         free_[i].hy = hy;
         auto predict = [&](std::int32_t j) {
             if (free_[j].active) return true; // checked at every step while j is active
-            const std::int64_t touch = predict_touch(i, j, n, r.x, r.y, free_x(j, n), free_y(j, n));
+            const std::int64_t touch =
+                predict_touch(b, i, j, n, r.x, r.y, free_x(j, n), free_y<B>(j, n));
             if (touch < 0) return true;
             const std::int64_t at = touch - kWakeMargin;
             if (at <= n + 1) return false;
@@ -517,10 +794,11 @@ void Simulation::integrate_active() {
         free_[i].step = n;
         // Latest step at which this disk is still within skin/2 of its build position.
         double dx, dy;
-        moved(r, dx, dy);
-        const double speed = std::sqrt(hx * hx + hy * hy);
+        moved(r, shift_n, dx, dy);
+        const double speed = skin_speed(b, hx, hy, r.yb);
         if (speed > 0) {
-            const double room = half_skin * (1.0 - 1e-9) - std::sqrt(dx * dx + dy * dy);
+            const double half = B::sheared ? half_skin_n : std::sqrt(half_skin2_);
+            const double room = half * (1.0 - 1e-9) - std::sqrt(dx * dx + dy * dy);
             const double k = room > 0 ? std::floor(room / speed) : 0.0;
             // Re-anchored then (or the list rebuilt, where the re-anchors are used up).
             if (k < static_cast<double>(rebuild_due_ - n))
@@ -572,21 +850,59 @@ void Simulation::integrate_active() {
     }
     active_list_.resize(kept);
     integrated_particle_steps_ += static_cast<std::int64_t>(kept);
-    advance_walls();
+    b.advance(dt);
 }
 
-void Simulation::rebuild_lazy() {
+void LazyEngine::wrap_free_sheared(const LeesEdwardsBoundary& b, std::int32_t i) {
+    FreeState& f = free_[i];
+    const double x = free_x(i, step_), y = free_y<LeesEdwardsBoundary>(i, step_);
+    const int image = b.image_of(y);
+    if (image == 0) return;
+    DiskRecord& r = records_[i];
+    const double vx = r.vx;
+    r.vx -= b.image_velocity(image);
+    r.vx_prev = r.vx; // (free: v_{n-1} = v_n)
+    en_.boundary_wrap_work += 0.5 * p_.system.mass * (r.vx * r.vx - vx * vx);
+    const double c1 = 1.5 * p_.dt, c0 = 0.5 * p_.dt;
+    f.x = x - image * b.offset;
+    f.y = y - image * box_.ly;
+    f.step = step_;
+    f.hx = c1 * r.vx - c0 * r.vx;
+    f.xb = f.x; // (the frame of its drift, until the build position is taken below)
+    f.yb = f.y;
+    mark_dirty(i);
+}
+
+template <class B>
+void LazyEngine::rebuild_lazy(B& b) {
     const auto n = static_cast<std::int32_t>(s_.size());
     const int nthreads = threads_used_;
     // Per disk: the build positions (a free disk's record takes its own when it wakes), the
     // active list, the disks near a wall row, and the next rebuild, before any free disk
     // can have moved skin/2.
     DiskRecord* rec = records_.data();
-    near_wall_.clear();
     active_list_.clear();
-    const double wall_reach = 0.5 * (p_.system.diameter + p_.wall.disk_diameter) + p_.neighbor.skin;
+    std::vector<std::int32_t>* near = nullptr;
+    double wall_reach = 0;
+    if constexpr (B::kind == BoundaryKind::walls) {
+        near = &b.near;
+        near->clear();
+        wall_reach = b.reach + p_.neighbor.skin;
+    }
     const double half_skin = std::sqrt(half_skin2_) * (1.0 - 1e-9);
     rebuild_due_ = step_ + kMaxInterval;
+    build_step_ = step_;
+    if constexpr (B::sheared) {
+        build_offset_ = b.offset;
+        // Before the sheared build positions have moved a pair of listed disks skin closer
+        // (half_skin_now reaches 0).
+        if (b.shear_rate > 0) {
+            const double limit = std::floor(2.0 * p_.neighbor.skin * (1.0 - 1e-9) /
+                                            (cutoff_ * b.shear_rate * p_.dt));
+            if (limit < static_cast<double>(kMaxInterval))
+                rebuild_due_ = step_ + std::max<std::int64_t>(1, static_cast<std::int64_t>(limit));
+        }
+    }
     for (const std::int32_t i : reanchored_) {
         reanchored_flag_[i] = 0;
         reanchor_head_[reanchor_cell_[i]] = -1;
@@ -604,29 +920,29 @@ void Simulation::rebuild_lazy() {
     if (static_cast<int>(thread_buffers_.size()) < nthreads)
         thread_buffers_.resize(static_cast<std::size_t>(nthreads));
     for (int t = 0; t < nthreads; ++t) {
-        auto& b = thread_buffers_[static_cast<std::size_t>(t)];
-        b.near_wall.clear();
-        b.active.clear();
-        b.trigger_count.assign(static_cast<std::size_t>(kMaxInterval), 0);
+        auto& tb = thread_buffers_[static_cast<std::size_t>(t)];
+        tb.near_wall.clear();
+        tb.active.clear();
+        tb.trigger_count.assign(static_cast<std::size_t>(kMaxInterval), 0);
     }
-    auto take_build_position = [&](ThreadBuffers & b, std::int32_t i)
+    auto take_build_position = [&](ThreadBuffers & tb, std::int32_t i)
         __attribute__((always_inline)) {
         FreeState& f = free_[i];
         f.xb = s_.x[i];
         f.yb = s_.y[i];
-        if (p_.wall.enabled && std::fabs(f.yb) > 0.5 * box_.ly - wall_reach)
-            b.near_wall.push_back(i);
+        if constexpr (B::kind == BoundaryKind::walls)
+            if (std::fabs(f.yb) > 0.5 * box_.ly - wall_reach) tb.near_wall.push_back(i);
         if (f.active) {
             rec[i].xb = f.xb;
             rec[i].yb = f.yb;
-            b.active.push_back(i);
+            tb.active.push_back(i);
         } else {
-            const double speed = std::sqrt(f.hx * f.hx + f.hy * f.hy);
+            const double speed = skin_speed(b, f.hx, f.hy, f.yb);
             if (speed > 0) {
                 const double k = std::floor(half_skin / speed);
                 if (k < static_cast<double>(kMaxInterval)) {
                     trigger_k_[i] = static_cast<std::int32_t>(k);
-                    ++b.trigger_count[static_cast<std::size_t>(k)];
+                    ++tb.trigger_count[static_cast<std::size_t>(k)];
                 }
             }
         }
@@ -634,31 +950,42 @@ void Simulation::rebuild_lazy() {
     // Sorted at the first build too: random insertion leaves neighbours far apart in memory.
     const bool sort_now = static_cast<std::int64_t>(n) >= p_.neighbor.sort_min_particles &&
                           rebuilds_ % p_.neighbor.sort_interval == 0;
+    // Lees-Edwards: the disks that left the box replaced by their images first (on one
+    // thread: the kinetic energy jumps are summed in disk order).
+    if constexpr (B::sheared) {
+        const RecordsAccess v = records();
+        for (std::int32_t i = 0; i < n; ++i) {
+            if (free_[i].active)
+                wrap_sheared(b, v, i);
+            else
+                wrap_free_sheared(b, i);
+        }
+    }
     // The positions, wrapped, into the arrays the search and the sort read (only the active
     // disks' records are touched: a free disk's position is its anchor's), and, unless the
     // disks are about to be renumbered, the rest in the same pass over the disks.
-    auto positions = [&](ThreadBuffers& b, std::int32_t i0, std::int32_t i1) {
+    auto positions = [&](ThreadBuffers& tb, std::int32_t i0, std::int32_t i1) {
         for (std::int32_t i = i0; i < i1; ++i) {
             double x, y;
             if (free_[i].active) {
                 DiskRecord& r = rec[i];
                 r.x = wrap(r.x, box_.lx);
-                if (box_.periodic_y) r.y = wrap(r.y + 0.5 * box_.ly, box_.ly) - 0.5 * box_.ly;
+                if constexpr (B::periodic_y && !B::sheared) r.y = b.wrap_y(r.y);
                 x = r.x;
                 y = r.y;
             } else {
                 x = wrap(free_x(i, step_), box_.lx);
-                y = free_y(i, step_);
-                if (box_.periodic_y) y = wrap(y + 0.5 * box_.ly, box_.ly) - 0.5 * box_.ly;
+                y = free_y<B>(i, step_);
+                if constexpr (B::periodic_y && !B::sheared) y = b.wrap_y(y);
             }
             s_.x[i] = x;
             s_.y[i] = y;
-            if (!sort_now) take_build_position(b, i);
+            if (!sort_now) take_build_position(tb, i);
         }
     };
-    auto build_positions = [&](ThreadBuffers& b, std::int32_t i0, std::int32_t i1) {
+    auto build_positions = [&](ThreadBuffers& tb, std::int32_t i0, std::int32_t i1) {
         for (std::int32_t i = i0; i < i1; ++i)
-            take_build_position(b, i);
+            take_build_position(tb, i);
     };
     // Contiguous blocks of disks, one per thread.
     auto blocks = [&](auto&& pass) {
@@ -674,11 +1001,11 @@ void Simulation::rebuild_lazy() {
     }
     trigger_count_.assign(static_cast<std::size_t>(kMaxInterval), 0);
     for (int t = 0; t < nthreads; ++t) {
-        const auto& b = thread_buffers_[static_cast<std::size_t>(t)];
-        near_wall_.insert(near_wall_.end(), b.near_wall.begin(), b.near_wall.end());
-        active_list_.insert(active_list_.end(), b.active.begin(), b.active.end());
+        const auto& tb = thread_buffers_[static_cast<std::size_t>(t)];
+        if (near) near->insert(near->end(), tb.near_wall.begin(), tb.near_wall.end());
+        active_list_.insert(active_list_.end(), tb.active.begin(), tb.active.end());
         for (std::size_t k = 0; k < trigger_count_.size(); ++k)
-            trigger_count_[k] += b.trigger_count[k];
+            trigger_count_[k] += tb.trigger_count[k];
     }
     // The next rebuild: when the disks re-anchored by then would exceed the budget.  The
     // free disks that reach skin/2 earlier are re-anchored at their step (the fastest first);
@@ -700,7 +1027,7 @@ void Simulation::rebuild_lazy() {
             triggers_.emplace_back(step_ + trigger_k_[i], i);
     std::sort(triggers_.begin(), triggers_.end());
     const std::size_t early = triggers_.size();
-    nl_.build(s_.x, s_.y, box_, cutoff_, nthreads);
+    nl_.build(s_.x, s_.y, list_box(), cutoff_, nthreads);
     if (reanchor_head_.size() != static_cast<std::size_t>(nl_.cell_count()))
         reanchor_head_.assign(static_cast<std::size_t>(nl_.cell_count()), -1);
     touching_prev_.clear();
@@ -708,7 +1035,7 @@ void Simulation::rebuild_lazy() {
         if (nl_.touching[q]) touching_prev_.push_back(static_cast<std::int32_t>(q));
     rebuild_due_ = std::max(rebuild_due_, step_ + 1); // (the predictions' horizon)
     predicted_.clear();
-    build_full_list(&predicted_);
+    build_full_list(b, &predicted_);
     for (auto& bucket : calendar_)
         bucket.clear();
     calendar_.resize(static_cast<std::size_t>(rebuild_due_ - step_ + 1));
@@ -723,8 +1050,9 @@ void Simulation::rebuild_lazy() {
     ++rebuilds_;
 }
 
-void Simulation::advance_lazy() {
-    integrate_active();
+template <class B>
+void LazyEngine::advance_lazy(B& b) {
+    integrate_active(b);
     ++step_;
     auto bucket_now = [&]() -> std::vector<Wake>* {
         const auto slot = step_ - calendar_base_;
@@ -742,11 +1070,11 @@ void Simulation::advance_lazy() {
         rebuild_now = static_cast<std::int64_t>(reanchor_now_.size()) > reanchor_budget_;
     }
     if (rebuild_now) {
-        rebuild_lazy();
+        rebuild_lazy(b);
     } else {
         reanchor_budget_ -= static_cast<std::int64_t>(reanchor_now_.size());
         for (const std::int32_t i : reanchor_now_)
-            reanchor(i, step_);
+            reanchor(b, i, step_);
     }
     if (auto* bucket_ptr = bucket_now()) {
         auto& bucket = *bucket_ptr;
@@ -754,19 +1082,39 @@ void Simulation::advance_lazy() {
         for (const Wake& w : bucket)
             if (w.j >= 0 && !free_[w.i].active && !free_[w.j].active &&
                 free_[w.i].generation == w.gi && free_[w.j].generation == w.gj) {
-                wake(w.i, step_);
-                wake(w.j, step_);
+                wake(b, w.i, step_);
+                wake(b, w.j, step_);
             }
         bucket.clear();
         merge_woken(before);
     }
-    compute_forces();
+    compute_forces(b);
 }
 
-void Simulation::pair_forces_active() {
+template <class B>
+void LazyEngine::compute_forces(B& b) {
+    begin_force_pass();
+    pair_forces_active(b);
+    const std::size_t active_before = active_list_.size();
+    if constexpr (B::kind == BoundaryKind::walls) {
+        const double reach2 = b.reach * b.reach;
+        boundary_forces(b, records(), [&](std::int32_t i) {
+            if (free_[i].active) return true;
+            // A free disk within reach of a row starts being integrated now.
+            const double yf = free_y<B>(i, step_);
+            const double d0 = yf - b.rows[0].y_line, d1 = yf - b.rows[1].y_line;
+            if (d0 * d0 >= reach2 && d1 * d1 >= reach2) return false;
+            wake(b, i, step_);
+            return true;
+        });
+        merge_woken(active_before);
+    }
+    end_force_pass(b);
+}
+
+template <class B>
+void LazyEngine::pair_forces_active(const B& b) {
     const double d = p_.system.diameter, d2 = d * d;
-    const double lx = box_.lx, ly = box_.ly, half_lx = 0.5 * lx, half_ly = 0.5 * ly;
-    const bool periodic_y = box_.periodic_y;
     const std::int64_t step = step_;
     const RecordsAccess v = records();
     const DiskRecord* rs = records_.data();
@@ -795,37 +1143,28 @@ void Simulation::pair_forces_active() {
                 // (Three stages: the row's start, the row, then the partners' state.)
                 const std::int32_t soon = active_list_[slot + kContactPrefetch / 4];
                 for (std::int32_t f = full_start_[soon]; f < full_start_[soon + 1]; ++f) {
-                    const std::int32_t b = full_[f].j;
-                    __builtin_prefetch(&free_[b]);
-                    __builtin_prefetch(&rs[b]);
+                    const std::int32_t c = full_[f].j;
+                    __builtin_prefetch(&free_[c]);
+                    __builtin_prefetch(&rs[c]);
                     __builtin_prefetch(&nl_.touching[full_[f].q]);
                     __builtin_prefetch(&nl_.stretch[full_[f].q]);
                 }
             }
             const double xa = rs[a].x, ya = rs[a].y;
-            auto check = [&](std::int32_t b, std::int32_t q) __attribute__((always_inline)) {
-                const bool b_active = free_[b].active != 0;
-                if (b_active && b < a) return; // evaluated from b
-                const double xb = b_active ? rs[b].x : free_x(b, step);
-                const double yb = b_active ? rs[b].y : free_y(b, step);
-                // The sweep's orientation: i < k, separation x_i - x_k (simulation.cpp).
-                const std::int32_t i = std::min(a, b), k = std::max(a, b);
-                double dx = i == a ? xa - xb : xb - xa;
-                double dy = i == a ? ya - yb : yb - ya;
-                if (dx > half_lx)
-                    dx += -lx;
-                else if (dx < -half_lx)
-                    dx += lx;
-                if (periodic_y) {
-                    if (dy > half_ly)
-                        dy += -ly;
-                    else if (dy < -half_ly)
-                        dy += ly;
-                }
+            auto check = [&](std::int32_t c, std::int32_t q) __attribute__((always_inline)) {
+                const bool c_active = free_[c].active != 0;
+                if (c_active && c < a) return; // evaluated from c
+                const double xc = c_active ? rs[c].x : free_x(c, step);
+                const double yc = c_active ? rs[c].y : free_y<B>(c, step);
+                // The sweep's orientation: i < k, separation x_i - x_k (sweep_engine.cpp).
+                const std::int32_t i = std::min(a, c), k = std::max(a, c);
+                double dx = i == a ? xa - xc : xc - xa;
+                double dy = i == a ? ya - yc : yc - ya;
+                const int image = b.min_image(dx, dy);
                 const double r2 = dx * dx + dy * dy;
                 if (r2 >= d2) return; // (a pair that stopped touching is reset below)
-                if (!b_active) woken.push_back(b);
-                rec.push_back(pair_contact(v, i, k, q, dx, dy, r2));
+                if (!c_active) woken.push_back(c);
+                rec.push_back(pair_contact(b, v, i, k, q, dx, dy, r2, image));
             };
             for (std::int32_t f = full_start_[a]; f < full_start_[a + 1]; ++f)
                 check(full_[f].j, full_[f].q);
@@ -850,22 +1189,22 @@ void Simulation::pair_forces_active() {
     }
     // Free disks found touching start being integrated at this step.
     const std::size_t before = active_list_.size();
-    for (const std::int32_t b : woken_)
-        wake(b, step);
+    for (const std::int32_t c : woken_)
+        wake(b, c, step);
     merge_woken(before);
     // Forces applied in pair-slot order: the sweep's order.  The records come nearly in that
     // order (active disks ascending; only a pair listed under a lower free partner is early),
     // so an insertion sort, linear in practice, and a full sort where it is not.
-    const auto by_slot = [](const PairRecord& u, const PairRecord& v) { return u.q < v.q; };
+    const auto by_slot = [](const PairRecord& u, const PairRecord& w) { return u.q < w.q; };
     std::size_t moves = 0;
     for (std::size_t a = 1; a < rec.size() && moves <= 8 * rec.size(); ++a) {
         if (!by_slot(rec[a], rec[a - 1])) continue;
         const PairRecord x = rec[a];
-        std::size_t b = a;
-        for (; b > 0 && by_slot(x, rec[b - 1]); --b)
-            rec[b] = rec[b - 1];
-        rec[b] = x;
-        moves += a - b;
+        std::size_t c = a;
+        for (; c > 0 && by_slot(x, rec[c - 1]); --c)
+            rec[c] = rec[c - 1];
+        rec[c] = x;
+        moves += a - c;
     }
     if (moves > 8 * rec.size()) std::sort(rec.begin(), rec.end(), by_slot);
     // Pairs that touched at the last pass and do not now have separated: their history is
@@ -881,7 +1220,7 @@ void Simulation::pair_forces_active() {
     touching_prev_.clear();
     for (const PairRecord& pr : rec)
         touching_prev_.push_back(pr.q);
-    double sums[5] = {0, 0, 0, 0, 0};
+    double sums[7] = {0, 0, 0, 0, 0, 0, 0};
     if (nthreads > 1 && !rec.empty()) {
         // On the threads: each applies the forces on the disks of its block of the contact
         // pass (lower indices to the lower thread; the records it wrote stay in its cache),
@@ -916,6 +1255,95 @@ void Simulation::pair_forces_active() {
         apply_pair_records(v, rec, sums);
     }
     add_pair_sums(sums);
+}
+
+// ---- checkpoints ----
+
+void LazyEngine::before_save() const {
+    // (The build positions change at every rebuild: not flushed.)
+    for (std::size_t i = 0; i < s_.size(); ++i) {
+        x_build_[i] = free_[i].active ? records_[i].xb : free_[i].xb;
+        y_build_[i] = free_[i].active ? records_[i].yb : free_[i].yb;
+        last_forced_step_[i] = records_[i].forced;
+    }
+}
+
+void LazyEngine::save_engine(core::ByteWriter& w) const {
+    // (The full list is rebuilt from the half list.)
+    w.vec(free_);
+    w.pod(calendar_base_);
+    w.pod(rebuild_due_);
+    w.pod(integrated_particle_steps_);
+    w.pod(build_offset_);
+    w.pod(static_cast<std::uint64_t>(calendar_.size()));
+    for (const auto& bucket : calendar_)
+        w.vec(bucket);
+    w.vec(reanchored_);
+    w.pod(reanchor_budget_);
+    w.pod(reanchors_);
+}
+
+void LazyEngine::load_engine(core::ByteReader& r) {
+    const std::uint64_t n = s_.size();
+    r.vec(free_, n);
+    r.pod(calendar_base_);
+    r.pod(rebuild_due_);
+    r.pod(integrated_particle_steps_);
+    r.pod(build_offset_);
+    std::uint64_t buckets;
+    r.pod(buckets);
+    if (buckets > (1u << 20)) throw std::invalid_argument("checkpoint: corrupt wake calendar");
+    calendar_.resize(buckets);
+    for (auto& bucket : calendar_) {
+        r.vec(bucket);
+        for (const auto& wk : bucket)
+            if (wk.i < 0 || wk.j < -1 || static_cast<std::uint64_t>(wk.i) >= n ||
+                (wk.j >= 0 && static_cast<std::uint64_t>(wk.j) >= n))
+                throw std::invalid_argument("checkpoint: corrupt wake calendar");
+    }
+    r.vec(reanchored_);
+    r.pod(reanchor_budget_);
+    r.pod(reanchors_);
+    reanchored_flag_.assign(n, 0);
+    for (auto k : reanchored_) {
+        if (k < 0 || static_cast<std::uint64_t>(k) >= n || reanchored_flag_[k])
+            throw std::invalid_argument("checkpoint: corrupt re-anchor list");
+        reanchored_flag_[k] = 1;
+    }
+    std::visit(
+        [&](const auto& b) {
+            using B = std::decay_t<decltype(b)>;
+            // The list's cells, as at its build: the build positions (wrapped) of the disks
+            // not re-anchored since (the re-anchored ones are not looked up there).
+            std::vector<double> bx(x_build_), by(y_build_);
+            for (std::uint64_t i = 0; i < n; ++i) {
+                bx[i] = wrap(bx[i], box_.lx);
+                if constexpr (B::periodic_y && !B::sheared) by[i] = b.wrap_y(by[i]);
+            }
+            Box built = box_;
+            built.offset = build_offset_;
+            nl_.bin(bx, by, built, cutoff_);
+            reanchor_head_.assign(static_cast<std::size_t>(nl_.cell_count()), -1);
+            reanchor_next_.assign(n, -1);
+            reanchor_cell_.assign(n, 0);
+            for (auto k : reanchored_)
+                place_reanchored(b, k);
+            build_full_list(b, nullptr);
+        },
+        boundary_);
+    active_list_.clear();
+    for (std::uint64_t i = 0; i < n; ++i)
+        if (free_[i].active) active_list_.push_back(static_cast<std::int32_t>(i));
+    touching_prev_.clear();
+    for (std::size_t q = 0; q < nl_.pairs(); ++q)
+        if (nl_.touching[q]) touching_prev_.push_back(static_cast<std::int32_t>(q));
+    load_records(); // (the restored arrays hold the state)
+}
+
+} // namespace
+
+std::unique_ptr<Engine> make_lazy_engine(const DemParams& params) {
+    return std::make_unique<LazyEngine>(params);
 }
 
 } // namespace gs::dem

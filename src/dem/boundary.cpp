@@ -1,0 +1,62 @@
+#include "dem/boundary.hpp"
+
+namespace gs::dem {
+
+WallsBoundary::WallsBoundary(const DemParams& p, double lx, double ly)
+    : lx_(lx), half_lx_(0.5 * lx) {
+    disk_count = std::max(1, static_cast<int>(std::lround(lx / p.wall.disk_spacing)));
+    disk_spacing = lx / disk_count;
+    disk_diameter = p.wall.disk_diameter;
+    reach = 0.5 * (p.system.diameter + p.wall.disk_diameter);
+    rows[0].y_line = -0.5 * ly;
+    rows[1].y_line = 0.5 * ly;
+    rows[0].target_velocity = -p.wall.speed;
+    rows[1].target_velocity = p.wall.speed;
+    // The walls start at +-U/2 (PAPER-NOTES 2: read literally, the wall relaxation time
+    // M_w / (m gamma_w) is far longer than the run).
+    for (auto& w : rows)
+        w.velocity = w.velocity_prev = w.target_velocity;
+    // Bottom row shifted by half a spacing: the two walls are not mirror images.
+    rows[0].offset = 0.5 * disk_spacing;
+}
+
+void WallsBoundary::advance(double dt) {
+    const double c1 = 1.5 * dt, c0 = 0.5 * dt;
+    for (auto& w : rows) {
+        w.offset += c1 * w.velocity - c0 * w.velocity_prev;
+        w.offset = wrap(w.offset, lx_);
+        w.velocity_prev = w.velocity;
+        w.velocity += c1 * w.accel - c0 * w.accel_prev;
+        w.accel_prev = w.accel;
+    }
+}
+
+void WallsBoundary::finish_force_pass(double particle_mass, const WallParams& wp,
+                                      const double power[2]) {
+    sums.steps += 1;
+    for (int s = 0; s < 2; ++s) {
+        auto& w = rows[s];
+        w.accel =
+            (-particle_mass * wp.relaxation_rate * (w.velocity - w.target_velocity) + w.force_x) /
+            wp.mass;
+        w.power = power[s];
+        sums.fx[s] += w.force_x;
+        sums.fy[s] += w.force_y;
+        sums.power[s] += w.power;
+    }
+}
+
+BoundaryState make_boundary(const DemParams& p) {
+    const double lx = p.system.box_lx, ly = p.system.box_ly;
+    switch (p.system.boundary) {
+    case BoundaryKind::walls:
+        return WallsBoundary(p, lx, ly);
+    case BoundaryKind::periodic:
+        return PeriodicBoundary(lx, ly);
+    case BoundaryKind::lees_edwards:
+        return LeesEdwardsBoundary(lx, ly, p.system.shear_rate);
+    }
+    return PeriodicBoundary(lx, ly);
+}
+
+} // namespace gs::dem

@@ -1,0 +1,266 @@
+#pragma once
+// The boundaries of the DEM box, one type per kind (docs/dem.md, "Boundaries"), used by both
+// engines for the images of a pair, the minimum image, the wrapping of positions and (walls)
+// the wall contacts:
+//   WallsBoundary        the paper's channel: periodic in x, rows of fixed "bumpy" wall disks at
+//                        y = +-Delta/2 driven at +-U/2 (Section II.B, PAPER-NOTES 2);
+//   PeriodicBoundary     periodic in x and y (the homogeneous cooling state);
+//   LeesEdwardsBoundary  periodic in x; the images above and below the box are shifted in x by
+//                        +-offset and slide at +-shear_rate L_y (uniform shear flow u_x =
+//                        shear_rate y).  The offset is state: advanced with the positions,
+//                        kept in [0, L_x), checkpointed (PEER-NOTES: never rebuilt from t).
+// The engines are templates on these types (dispatched once per advance()): no virtual call
+// in an inner loop.
+#include "dem/contact/contact_evaluator.hpp"
+#include "dem/params.hpp"
+#include "dem/periodic.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <variant>
+#include <vector>
+
+namespace gs::dem {
+
+// The box as the neighbour list sees it: x periodic on [0, lx), y on [-ly/2, ly/2), periodic in
+// y without walls; with `sheared` the image above is shifted by +offset in x (Lees-Edwards).
+struct Box {
+    double lx = 0, ly = 0;
+    bool periodic_y = false;
+    bool sheared = false;
+    double offset = 0;
+};
+
+// A wall: a rigid row of disks at y = y_line moving in x.
+struct Wall {
+    double y_line = 0;   // centre line of the wall disks
+    double offset = 0;   // x of disk 0 (mod L_x)
+    double velocity = 0; // c_W (x)
+    double velocity_prev = 0;
+    double accel = 0, accel_prev = 0; // dc_W/dt at steps n and n-1
+    double target_velocity = 0;       // +-U/2
+    double force_x = 0, force_y = 0;  // force of the gas on the wall at the last step (F_ex)
+    double power = 0;                 // power the wall gives to the gas at the last step
+};
+
+// History of one particle-wall-disk contact, keyed by (particle, wall, disk).
+struct WallContact {
+    std::int64_t key;
+    double stretch, ct_prev;
+    double fn, ft, nx, ny; // last force (on the particle) and normal
+};
+
+// Sums of per-step wall observables since the last take_wall_sums().
+struct WallSums {
+    std::int64_t steps = 0;
+    double fx[2] = {0, 0}, fy[2] = {0, 0}, power[2] = {0, 0};
+};
+
+// Sums over the contacts of one force pass (the engine adds them to the step's totals).
+struct ContactSums {
+    double power_normal = 0, power_tangential = 0, tangential_work = 0;
+    double spring_normal = 0, spring_tangential = 0;
+};
+
+// ---- periodic in x, bumpy walls in y ----
+class WallsBoundary {
+  public:
+    static constexpr BoundaryKind kind = BoundaryKind::walls;
+    static constexpr bool periodic_y = false, sheared = false;
+
+    WallsBoundary(const DemParams& p, double lx, double ly);
+
+    // The separation x_i - x_k made the minimum image; returns the y-image of k it belongs
+    // to (always 0 here).
+    int min_image(double& dx, double& /*dy*/) const {
+        if (dx > half_lx_)
+            dx += -lx_;
+        else if (dx < -half_lx_)
+            dx += lx_;
+        return 0;
+    }
+    // The velocity of the image `b` of a particle relative to the particle (x; y is 0).
+    static constexpr double image_velocity(int) { return 0.0; }
+    double wrap_y(double y) const { return y; }
+
+    // Wall positions and velocities, AB2 like the disks (the wall equation of motion).
+    void advance(double dt);
+    // After a force pass: the wall equation of motion (x), M_w dc_W/dt = -m gamma_w (c_W -
+    // U/2) + F_ex, and the sums of the wall observables.
+    void finish_force_pass(double particle_mass, const WallParams& w, const double power[2]);
+
+    // The contacts of the particles in `near` with the wall disks, through the contact
+    // evaluator: forces and torques added to the particles (v: dem/state_access.hpp), the
+    // force on each row and the power each row gives the gas, the sums of the rates.
+    // take(i) says whether particle i is evaluated (the lazy engine wakes a free disk within
+    // reach of a row there, and skips the others).  Contacts in particle order, rows in order:
+    // the same sums for any engine.
+    template <class Access, class Take>
+    void contact_pass(const Access& v, const ContactParams& cp, double radius, double inv_m,
+                      double inv_i, double dt, std::int64_t step, Take&& take, ContactSums& sums,
+                      double wall_power[2], double& max_overlap, std::int32_t& max_particle);
+
+    Wall rows[2];
+    int disk_count = 0;
+    double disk_spacing = 1.0;
+    double disk_diameter = 1.0;
+    double reach = 0;               // (sigma + sigma_w) / 2: centre distance at touch
+    std::vector<std::int32_t> near; // particles that may touch a row before the next rebuild
+    std::vector<WallContact> contacts, contacts_next;
+    WallSums sums;
+
+  private:
+    double lx_, half_lx_;
+};
+
+// ---- periodic in x and y ----
+class PeriodicBoundary {
+  public:
+    static constexpr BoundaryKind kind = BoundaryKind::periodic;
+    static constexpr bool periodic_y = true, sheared = false;
+
+    PeriodicBoundary(double lx, double ly)
+        : lx_(lx), ly_(ly), half_lx_(0.5 * lx), half_ly_(0.5 * ly) {}
+
+    int min_image(double& dx, double& dy) const {
+        if (dx > half_lx_)
+            dx += -lx_;
+        else if (dx < -half_lx_)
+            dx += lx_;
+        if (dy > half_ly_)
+            dy += -ly_;
+        else if (dy < -half_ly_)
+            dy += ly_;
+        return 0;
+    }
+    static constexpr double image_velocity(int) { return 0.0; }
+    double wrap_y(double y) const { return wrap(y + half_ly_, ly_) - half_ly_; }
+    void advance(double) {}
+
+  private:
+    double lx_, ly_, half_lx_, half_ly_;
+};
+
+// ---- Lees-Edwards: periodic in x, sliding images in y ----
+// The image b of particle k (b = +-1 above / below) sits at (x_k + b offset, y_k + b L_y) and
+// moves at v_k + (b shear_rate L_y, 0).  A particle that crosses y = +-L_y/2 is replaced by
+// its image: x -+= offset, u_x -+= shear_rate L_y (every velocity-like quantity: the AB2
+// history too), so that the velocity about the shear profile, u - shear_rate y e_x, is
+// continuous.  Its contacts keep their history (it is carried by the pair, not the image).
+class LeesEdwardsBoundary {
+  public:
+    static constexpr BoundaryKind kind = BoundaryKind::lees_edwards;
+    static constexpr bool periodic_y = true, sheared = true;
+
+    LeesEdwardsBoundary(double lx, double ly, double shear_rate)
+        : shear_rate(shear_rate), lx_(lx), ly_(ly), half_lx_(0.5 * lx), half_ly_(0.5 * ly),
+          image_speed_(shear_rate * ly) {}
+
+    int min_image(double& dx, double& dy) const {
+        int b = 0;
+        if (dy > half_ly_) { // k's image above: (x_k + offset, y_k + L_y)
+            dy += -ly_;
+            dx -= offset;
+            b = 1;
+        } else if (dy < -half_ly_) {
+            dy += ly_;
+            dx += offset;
+            b = -1;
+        }
+        // (x is not wrapped between rebuilds and the offset is up to L_x: any distance)
+        dx -= lx_ * std::nearbyint(dx / lx_);
+        return b;
+    }
+    double image_velocity(int b) const { return b * image_speed_; }
+    // The image index of a particle at height y (0 inside [-L_y/2, L_y/2)).
+    int image_of(double y) const { return static_cast<int>(std::floor((y + half_ly_) / ly_)); }
+    double wrap_y(double y) const { return y; } // (y is wrapped with x and u_x: wrap_state)
+    void advance(double dt) {
+        offset += image_speed_ * dt;
+        offset = wrap(offset, lx_);
+    }
+    double image_speed() const { return image_speed_; }
+
+    double shear_rate;
+    double offset = 0; // x shift of the image above, in [0, L_x)
+
+  private:
+    double lx_, ly_, half_lx_, half_ly_, image_speed_;
+};
+
+template <class Access, class Take>
+void WallsBoundary::contact_pass(const Access& v, const ContactParams& cp, double radius,
+                                 double inv_m, double inv_i, double dt, std::int64_t step,
+                                 Take&& take, ContactSums& sums, double wall_power[2],
+                                 double& max_overlap, std::int32_t& max_particle) {
+    const double reach2 = reach * reach;
+    const int nw = disk_count;
+    for (auto& w : rows)
+        w.force_x = w.force_y = 0;
+    contacts_next.clear();
+    std::size_t old = 0;
+    for (const std::int32_t i : near) {
+        if (!take(i)) continue;
+        const double xi = v.x(i), yi = v.y(i);
+        for (int side = 0; side < 2; ++side) {
+            Wall& w = rows[side];
+            const double dy = yi - w.y_line;
+            if (dy * dy >= reach2) continue;
+            double rel = std::fmod(xi - w.offset, lx_);
+            if (rel < 0) rel += lx_;
+            const int k0 = static_cast<int>(std::floor(rel / disk_spacing));
+            int ks[4];
+            int nk = 0;
+            for (int o = -1; o <= 2; ++o)
+                ks[nk++] = ((k0 + o) % nw + nw) % nw;
+            // (the four indices in order: an insertion sort, no library call)
+            for (int a = 1; a < nk; ++a)
+                for (int b = a; b > 0 && ks[b - 1] > ks[b]; --b)
+                    std::swap(ks[b - 1], ks[b]);
+            for (int a = 0; a < nk; ++a) {
+                const int k = ks[a];
+                if (a > 0 && ks[a - 1] == k) continue;
+                double dx = xi - (w.offset + k * disk_spacing);
+                dx -= lx_ * std::round(dx / lx_);
+                const double r2 = dx * dx + dy * dy;
+                if (r2 >= reach2) continue;
+                const std::int64_t key = (static_cast<std::int64_t>(i) * 2 + side) * nw + k;
+                while (old < contacts.size() && contacts[old].key < key)
+                    ++old;
+                const bool known = old < contacts.size() && contacts[old].key == key;
+                ContactHistory h{};
+                if (known) h = {contacts[old].stretch, contacts[old].ct_prev};
+                const double r = std::sqrt(r2);
+                const double overlap = reach - r;
+                // n from the wall disk to the particle; lever arm: centre to contact point.
+                const ContactGeometry g{dx, dy, r, overlap, radius - 0.5 * overlap};
+                const ContactForces f = evaluate_contact(cp, dt, g, v.vx(i) - w.velocity, v.vy(i),
+                                                         v.omega(i), !known, h);
+                if (overlap > max_overlap) {
+                    max_overlap = overlap;
+                    max_particle = i;
+                }
+                v.ax(i) += f.fx * inv_m;
+                v.ay(i) += f.fy * inv_m;
+                v.forced(i) = step;
+                v.alpha(i) += f.torque * inv_i;
+                w.force_x -= f.fx;
+                w.force_y -= f.fy;
+                wall_power[side] += f.fx * w.velocity;
+                sums.power_normal += f.power_normal;
+                sums.power_tangential += f.power_tangential;
+                sums.tangential_work += f.tangential_work_rate;
+                sums.spring_normal += f.spring_normal;
+                sums.spring_tangential += f.spring_tangential;
+                contacts_next.push_back({key, h.stretch, h.ct_prev, f.fn, f.ft, f.nx, f.ny});
+            }
+        }
+    }
+    contacts.swap(contacts_next);
+}
+
+using BoundaryState = std::variant<WallsBoundary, PeriodicBoundary, LeesEdwardsBoundary>;
+
+BoundaryState make_boundary(const DemParams& p);
+
+} // namespace gs::dem

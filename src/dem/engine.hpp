@@ -1,0 +1,382 @@
+#pragma once
+// What both DEM engines share (docs/dem.md, "Engines"): the state of the disks, the neighbour
+// list with the pair histories, the boundary (dem/boundary.hpp), the energy bookkeeping, and
+// the physics of one force pass that does not depend on how the disks are stored: the pair
+// contact (through the one contact evaluator), the application of pair forces in pair order,
+// the walls.  The two engines derive from it:
+//  - SweepEngine (sweep_engine.cpp): every disk integrated every step (the reference path);
+//  - LazyEngine (lazy_engine.cpp): disks in free flight advanced analytically, only those
+//    near a contact integrated.
+// Both are templates on the boundary type inside (one std::visit per advance()).
+// No I/O: the facade dem::Simulation (simulation.hpp) is what callers use.
+#include "core/bytes.hpp"
+#include "core/huge_pages.hpp"
+#include "dem/boundary.hpp"
+#include "dem/neighbor_list.hpp"
+#include "dem/params.hpp"
+#include "dem/particles.hpp"
+#include "dem/state_access.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace gs::dem {
+
+// Energy bookkeeping (docs/dem.md): powers integrated with the trapezoidal rule (second
+// order, like AB2).  The balance E_kin + E_spring - E(0) = W - D holds up to the integration
+// error, W the work of the walls or of the sliding boundary.
+struct Energetics {
+    double wall_work[2] = {0, 0};     // work done on the gas by the bottom [0] and top [1] walls
+    double dissipated_normal = 0;     // normal damping, integral of m eta_n v_n^2
+    double dissipated_tangential = 0; // tangential damping of sticking contacts, m eta_t c_t^2
+    // Coulomb sliding and the tangential spring energy lost when a contact opens: the rest of
+    // the tangential work, -W_t - E_spring,t - dissipated_tangential.
+    double dissipated_sliding = 0;
+    double tangential_work = 0; // W_t: integral of sum F_t c_t over contacts
+    // Lees-Edwards (docs/dem.md, "Energy under Lees-Edwards"): the work of the sliding
+    // images on the disks, in the frame of the box (lab): contacts across the boundary,
+    // integral of sum b U F_x over them (U = shear_rate L_y, b the image), and the jumps of the
+    // kinetic energy when a disk is replaced by its image (u_x -+= U).
+    double boundary_contact_work = 0;
+    double boundary_wrap_work = 0;
+    double dissipated() const {
+        return dissipated_normal + dissipated_tangential + dissipated_sliding;
+    }
+};
+
+struct KineticEnergy {
+    double translational = 0, rotational = 0;
+    double total() const { return translational + rotational; }
+};
+
+// One contact for statistics and stresses: forces on i along n and t, n from j to i.
+struct ContactRecord {
+    std::int32_t i, j; // j < 0: wall disk (-1 bottom, -2 top)
+    double fn, ft, nx, ny;
+    double branch_x, branch_y; // x_i - x_j (minimum image; for a wall disk, from the disk centre)
+};
+
+// One evaluated pair contact, as handed from the parallel contact pass to the serial
+// force accumulation.
+struct PairRecord {
+    std::int32_t i, k;
+    std::int32_t q;     // slot of the pair in the half neighbour list
+    std::int32_t fresh; // 1: the pair started touching at this step (a collision)
+    double fx, fy, torque;
+    double power_normal, power_tangential, tangential_work_rate;
+    double spring_normal, spring_tangential;
+    double overlap;
+    double boundary_power; // Lees-Edwards: b U F_x across the boundary (else 0)
+};
+
+// v in the order perm[new] = old, through a reused scratch vector (fresh copies of every array
+// cost page faults at each sort).
+template <class T>
+void permute_into(std::vector<T>& v, const std::vector<std::int32_t>& perm,
+                  std::vector<T>& scratch) {
+    core::reserve_huge_pages(scratch, v.size());
+    scratch.resize(v.size());
+    for (std::size_t k = 0; k < perm.size(); ++k)
+        scratch[k] = v[static_cast<std::size_t>(perm[k])];
+    v.swap(scratch);
+}
+
+class Engine {
+  public:
+    virtual ~Engine() = default;
+    Engine(const Engine&) = delete;
+    Engine& operator=(const Engine&) = delete;
+
+    // Random initial state (seeded), or a given one (history arrays reset).
+    void place_random();
+    void set_state(const Particles& initial);
+
+    virtual void advance(std::int64_t steps) = 0;
+    // Recomputes forces for the current state without advancing (AB2 start).
+    virtual void reset_history() = 0;
+    // The lazy engine brings the positions of the disks in free flight up to date in s_.
+    virtual void sync_positions() const {}
+    // s_ is handed out for changes from outside (tests): the lazy engine reads it again.
+    virtual void arrays_changed() {}
+    virtual std::int64_t active_count() const { return static_cast<std::int64_t>(s_.size()); }
+    virtual std::int64_t integrated_particle_steps() const {
+        return step_ * static_cast<std::int64_t>(s_.size());
+    }
+    virtual std::int64_t reanchors() const { return 0; }
+    virtual std::int64_t reanchored_since_rebuild() const { return 0; }
+
+    void save(core::ByteWriter& w) const;
+    void load(core::ByteReader& r); // throws std::invalid_argument on a corrupt payload
+
+    const DemParams& params() const { return p_; }
+    const Box& box() const { return box_; }
+    const Particles& particles() const {
+        sync_positions();
+        return s_;
+    }
+    Particles& mutable_particles() {
+        sync_positions();
+        arrays_changed();
+        return s_;
+    }
+    const std::vector<std::int64_t>& ids() const { return id_; }
+    const BoundaryState& boundary() const { return boundary_; }
+    const NeighborList& neighbor_list() const { return nl_; }
+    std::int64_t step_count() const { return step_; }
+    double time() const { return static_cast<double>(step_) * p_.dt; }
+    std::int64_t rebuilds() const { return rebuilds_; }
+    int threads_used() const { return threads_used_; }
+    std::int64_t collisions() const { return collisions_; }
+    // Lees-Edwards (docs/dem.md): the work of the sliding boundary on the velocities about
+    // the shear profile since the start, W_lab - (G - G_0) with W_lab the work in the box
+    // frame (contacts across the boundary and the image replacements) and
+    // G = shear_rate sum m u_x y - shear_rate^2 sum m y^2 / 2 (E_kin,lab - E_kin,peculiar).
+    double boundary_work() const;
+    void start_energy_reference() { frame_term0_ = frame_term(); }
+    Energetics energetics() const;
+    KineticEnergy kinetic_energy() const;
+    double spring_energy() const { return spring_normal_ + spring_tangential_; }
+    std::vector<ContactRecord> contacts() const;
+    WallSums take_wall_sums();
+    double max_overlap() const { return max_overlap_; }
+    std::int32_t max_overlap_particle() const { return max_overlap_particle_; }
+    void clear_max_overlap() {
+        max_overlap_ = 0;
+        max_overlap_particle_ = -1;
+    }
+    std::string health_problem(double max_overlap) const;
+
+  protected:
+    explicit Engine(const DemParams& params);
+
+    // ---- physics shared by the engines ----
+    // The contact of the listed pair q = (i, k), i < k, separation (dx, dy) = x_i - x_k with
+    // r2 = |dx|^2 < sigma^2 through the image `image` of k: the contact law on it, its
+    // history advanced.  Templates on the state layout (dem/state_access.hpp).
+    template <class B, class Access>
+    PairRecord pair_contact(const B& b, const Access& v, std::int32_t i, std::int32_t k,
+                            std::int32_t q, double dx, double dy, double r2, int image);
+    // Applies the records' forces and sums their powers and energies, in the given order.
+    template <class Access>
+    void apply_pair_records(const Access& v, const std::vector<PairRecord>& records,
+                            double sums[7]);
+    // The records' powers and energies added to sums, and the largest overlap, in order.
+    void sum_pair_records(const std::vector<PairRecord>& records, double sums[7]);
+    // Adds the sums of apply_pair_records to this step's powers and spring energies.
+    void add_pair_sums(const double sums[7]);
+    // The wall pass (walls only) and the bookkeeping at the end of a force pass.
+    template <class B, class Access, class Take>
+    void boundary_forces(B& b, const Access& v, Take&& take);
+    void begin_force_pass();
+    template <class B>
+    void end_force_pass(B& b);
+    // Lees-Edwards: particle i (layout v) replaced by its image inside the box, if it left
+    // it (y, x, u_x and the AB2 history of u_x); the kinetic energy jump is booked.
+    template <class Access>
+    void wrap_sheared(const LeesEdwardsBoundary& b, const Access& v, std::int32_t i);
+    // The allowed distance of a disk from its build position now: skin/2, less the shear of
+    // the build positions since the rebuild (docs/dem.md, "Verlet list under shear").
+    template <class B>
+    double half_skin_now(const B& b, std::int64_t step) const;
+    // reset_history(): the parts both engines share, before the rebuild (the list, the wall
+    // contacts and the forced steps cleared) and after the first force pass (the AB2 history
+    // of the disks and the walls started from the current rates).
+    void reset_common();
+    template <class Access>
+    void save_ab2_history(const Access& v) {
+        const auto n = static_cast<std::int32_t>(s_.size());
+        for (std::int32_t i = 0; i < n; ++i) {
+            v.vx_prev(i) = v.vx(i);
+            v.vy_prev(i) = v.vy(i);
+            v.ax_prev(i) = v.ax(i);
+            v.ay_prev(i) = v.ay(i);
+            v.alpha_prev(i) = v.alpha(i);
+        }
+    }
+    void finish_reset();
+    // Reordering of the disks by cell (large systems), the pair histories carried along.
+    void spatial_sort();
+    // The engine's own arrays in the new order perm[new] = old (lazy: records, free states).
+    virtual void permute_engine(const std::vector<std::int32_t>& perm) = 0;
+    // Checkpoints: the engine's own state after the shared one (the lazy engine first puts
+    // its records' build positions and forced steps into the shared arrays).
+    virtual void before_save() const {}
+    virtual void save_engine(core::ByteWriter& w) const = 0;
+    virtual void load_engine(core::ByteReader& r) = 0;
+    Box list_box() const;      // the box as the neighbour list is built in now (offset)
+    double frame_term() const; // G above (0 without shear)
+
+    ArraysAccess arrays() { return {&s_, last_forced_step_.data()}; }
+
+    DemParams p_;
+    Box box_;
+    BoundaryState boundary_;
+    mutable Particles s_; // mutable: sync_positions() fills in free-flight positions
+    NeighborList nl_;
+    // (mutable: save() fills them from the lazy engine's records)
+    mutable std::vector<double> x_build_, y_build_;
+    mutable std::vector<std::int64_t> last_forced_step_; // last step with a force on a particle
+    std::vector<std::int64_t> id_;                       // identity of the particle in each slot
+    // What each thread of a parallel pass produces, reused every step; a cache line or more
+    // apart (vectors side by side would bounce the line holding their ends between the cores
+    // at every push_back).
+    struct Wake {
+        std::int32_t i, j;    // the pair predicted to touch; j < 0: re-anchor the free disk i
+        std::uint32_t gi, gj; // their generations when predicted (stale when changed)
+    };
+    struct alignas(64) ThreadBuffers {
+        std::vector<PairRecord> records;
+        std::vector<std::int32_t> woken; // (lazy engine) free partners found touching
+        // (lazy rebuild) disks near a wall row, active disks, skin/2 steps counted
+        std::vector<std::int32_t> near_wall, active, trigger_count;
+        std::vector<std::pair<Wake, std::int64_t>> predicted; // (lazy full list) touches
+    };
+    std::vector<ThreadBuffers> thread_buffers_;
+    double cutoff_ = 0, half_skin2_ = 0;
+    int threads_used_ = 1;
+    std::int64_t step_ = 0, rebuilds_ = 0;
+    std::int64_t build_step_ = 0; // step of the last rebuild (Lees-Edwards skin)
+    std::int64_t collisions_ = 0; // pairs that started touching
+    bool first_step_ = true;
+    Energetics en_;
+    // Powers at the previous and the current force pass: normal damping, tangential damping
+    // (sticking), tangential work rate sum F_t c_t, sliding-boundary power.
+    double power_prev_[4] = {0, 0, 0, 0}, power_now_[4] = {0, 0, 0, 0};
+    double power_wall_prev_[2] = {0, 0};
+    double wall_power_now_[2] = {0, 0};                // power of each wall on the gas at this step
+    double spring_normal_ = 0, spring_tangential_ = 0; // stored contact energy at this step
+    double max_overlap_ = 0;
+    std::int32_t max_overlap_particle_ = -1;
+    double frame_term0_ = 0;
+    std::vector<double> sort_scratch_double_; // spatial_sort's permutation buffers
+    std::vector<std::int64_t> sort_scratch_int64_;
+};
+
+// ---- templates shared by the engines ----
+
+template <class B, class Access>
+PairRecord Engine::pair_contact(const B& b, const Access& v, std::int32_t i, std::int32_t k,
+                                std::int32_t q, double dx, double dy, double r2, int image) {
+    std::uint8_t& touching = nl_.touching[q];
+    const bool fresh = !touching;
+    touching = 1;
+    ContactHistory h{nl_.stretch[q], nl_.ct_prev[q]};
+    const double r = std::sqrt(r2);
+    // Lever arm: centre to contact point (mid-overlap), sigma/2 - overlap/2 = r/2.  The paper
+    // writes sigma/2; the difference is O(overlap) ~ 1e-3 and with r/2 the pair's angular
+    // momentum is conserved exactly (docs/dem.md).
+    const ContactGeometry g{dx, dy, r, p_.system.diameter - r, 0.5 * r};
+    // The partner seen through its image moves with it (Lees-Edwards: + b U in x).
+    double dvx = v.vx(i) - v.vx(k);
+    if constexpr (B::sheared) dvx -= b.image_velocity(image);
+    const ContactForces f = evaluate_contact(p_.contact, p_.dt, g, dvx, v.vy(i) - v.vy(k),
+                                             v.omega(i) + v.omega(k), fresh, h);
+    nl_.stretch[q] = h.stretch;
+    nl_.ct_prev[q] = h.ct_prev;
+    nl_.fn[q] = f.fn;
+    nl_.ft[q] = f.ft;
+    PairRecord pr;
+    pr.i = i;
+    pr.k = k;
+    pr.q = q;
+    pr.fx = f.fx;
+    pr.fy = f.fy;
+    pr.torque = f.torque;
+    pr.power_normal = f.power_normal;
+    pr.power_tangential = f.power_tangential;
+    pr.tangential_work_rate = f.tangential_work_rate;
+    pr.spring_normal = f.spring_normal;
+    pr.spring_tangential = f.spring_tangential;
+    pr.overlap = g.overlap;
+    // The images give the gas b U F_x per unit time through this contact (F on i, whose
+    // partner's image moves at + b U).
+    pr.boundary_power = B::sheared ? b.image_velocity(image) * f.fx : 0.0;
+    pr.fresh = fresh;
+    return pr;
+}
+
+template <class Access>
+void Engine::apply_pair_records(const Access& v, const std::vector<PairRecord>& records,
+                                double sums[7]) {
+    const double inv_m = 1.0 / p_.system.mass, inv_i = 1.0 / p_.system.inertia;
+    const std::int64_t step = step_;
+    for (const PairRecord& pr : records) {
+        v.ax(pr.i) += pr.fx * inv_m;
+        v.ay(pr.i) += pr.fy * inv_m;
+        v.ax(pr.k) -= pr.fx * inv_m;
+        v.ay(pr.k) -= pr.fy * inv_m;
+        v.alpha(pr.i) += pr.torque * inv_i;
+        v.alpha(pr.k) += pr.torque * inv_i;
+        v.forced(pr.i) = v.forced(pr.k) = step;
+    }
+    sum_pair_records(records, sums);
+}
+
+template <class B, class Access, class Take>
+void Engine::boundary_forces(B& b, const Access& v, Take&& take) {
+    if constexpr (B::kind == BoundaryKind::walls) {
+        ContactSums sums;
+        b.contact_pass(v, p_.contact, 0.5 * p_.system.diameter, 1.0 / p_.system.mass,
+                       1.0 / p_.system.inertia, p_.dt, step_, take, sums, wall_power_now_,
+                       max_overlap_, max_overlap_particle_);
+        power_now_[0] += sums.power_normal;
+        power_now_[1] += sums.power_tangential;
+        power_now_[2] += sums.tangential_work;
+        spring_normal_ += sums.spring_normal;
+        spring_tangential_ += sums.spring_tangential;
+    }
+}
+
+template <class B>
+void Engine::end_force_pass(B& b) {
+    // Energy bookkeeping: trapezoidal rule between the previous force pass and this one.
+    const double dt = p_.dt;
+    if (!first_step_) {
+        en_.dissipated_normal += 0.5 * dt * (power_prev_[0] + power_now_[0]);
+        en_.dissipated_tangential += 0.5 * dt * (power_prev_[1] + power_now_[1]);
+        en_.tangential_work += 0.5 * dt * (power_prev_[2] + power_now_[2]);
+        if constexpr (B::sheared)
+            en_.boundary_contact_work += 0.5 * dt * (power_prev_[3] + power_now_[3]);
+        for (int s = 0; s < 2; ++s)
+            en_.wall_work[s] += 0.5 * dt * (power_wall_prev_[s] + wall_power_now_[s]);
+    }
+    first_step_ = false;
+    for (int k = 0; k < 4; ++k)
+        power_prev_[k] = power_now_[k];
+    power_wall_prev_[0] = wall_power_now_[0];
+    power_wall_prev_[1] = wall_power_now_[1];
+    if constexpr (B::kind == BoundaryKind::walls)
+        b.finish_force_pass(p_.system.mass, p_.wall, wall_power_now_);
+}
+
+template <class Access>
+void Engine::wrap_sheared(const LeesEdwardsBoundary& b, const Access& v, std::int32_t i) {
+    const int image = b.image_of(v.y(i));
+    if (image == 0) return;
+    const double vx = v.vx(i);
+    v.y(i) -= image * box_.ly;
+    v.x(i) -= image * b.offset;
+    v.vx(i) -= b.image_velocity(image);
+    v.vx_prev(i) -= b.image_velocity(image);
+    en_.boundary_wrap_work += 0.5 * p_.system.mass * (v.vx(i) * v.vx(i) - vx * vx);
+}
+
+template <class B>
+double Engine::half_skin_now(const B& b, std::int64_t step) const {
+    const double half = std::sqrt(half_skin2_);
+    if constexpr (!B::sheared) {
+        (void)b;
+        (void)step;
+        return half;
+    } else {
+        // |d| >= c (1 - shear_rate t/2) - 2 m for a pair listed at distance c (the smallest
+        // singular value of the shear [[1, g t], [0, 1]] is >= 1 - g t/2): every disk within
+        // m = skin/2 - c g t/4 of its sheared build position (docs/dem.md).
+        return half -
+               0.25 * cutoff_ * b.shear_rate * static_cast<double>(step - build_step_) * p_.dt;
+    }
+}
+
+} // namespace gs::dem

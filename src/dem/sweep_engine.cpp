@@ -1,0 +1,222 @@
+// The sweep engine (docs/dem.md, "Engines"): every disk is integrated and searched for contacts
+// at every step.  The reference path, against which the lazy engine is tested.
+#include "dem/simulation.hpp"
+
+#include <omp.h>
+
+#include <cmath>
+
+namespace gs::dem {
+
+namespace {
+
+class SweepEngine final : public Engine {
+  public:
+    explicit SweepEngine(const DemParams& p) : Engine(p) {}
+
+    void advance(std::int64_t steps) override {
+        std::visit(
+            [&](auto& b) {
+                for (std::int64_t k = 0; k < steps; ++k) {
+                    const bool exceeded = integrate(b);
+                    ++step_;
+                    if (exceeded) rebuild(b);
+                    compute_forces(b);
+                }
+            },
+            boundary_);
+    }
+
+    void reset_history() override {
+        std::visit(
+            [&](auto& b) {
+                reset_common();
+                rebuild(b);
+                first_step_ = true;
+                restart(b, arrays());
+                finish_reset();
+            },
+            boundary_);
+    }
+
+  private:
+    template <class B>
+    bool integrate(B& b);
+    template <class B>
+    void pair_forces(const B& b);
+    template <class B>
+    void rebuild(B& b);
+    template <class B>
+    void compute_forces(B& b) {
+        begin_force_pass();
+        pair_forces(b);
+        boundary_forces(b, arrays(), [](std::int32_t) { return true; });
+        end_force_pass(b);
+    }
+    template <class B, class Access>
+    void restart(B& b, const Access& v) {
+        const auto n = static_cast<std::int32_t>(s_.size());
+        for (std::int32_t i = 0; i < n; ++i)
+            v.ax(i) = v.ay(i) = v.alpha(i) = 0.0;
+        compute_forces(b);
+        save_ab2_history(v);
+    }
+    void permute_engine(const std::vector<std::int32_t>& perm) override {
+        for (auto* v : {&s_.x, &s_.y, &s_.vx, &s_.vy, &s_.omega, &s_.vx_prev, &s_.vy_prev,
+                        &s_.ax_prev, &s_.ay_prev, &s_.alpha_prev, &s_.ax, &s_.ay, &s_.alpha})
+            permute_into(*v, perm, sort_scratch_double_);
+        permute_into(last_forced_step_, perm, sort_scratch_int64_);
+    }
+    void save_engine(core::ByteWriter&) const override {}
+    void load_engine(core::ByteReader&) override {}
+};
+
+template <class B>
+bool SweepEngine::integrate(B& b) {
+    const double dt = p_.dt;
+    const double c1 = 1.5 * dt, c0 = 0.5 * dt;
+    const auto n = static_cast<std::int32_t>(s_.size());
+    double* __restrict x = s_.x.data();
+    double* __restrict y = s_.y.data();
+    double* __restrict vx = s_.vx.data();
+    double* __restrict vy = s_.vy.data();
+    double* __restrict om = s_.omega.data();
+    double* __restrict vxp = s_.vx_prev.data();
+    double* __restrict vyp = s_.vy_prev.data();
+    double* __restrict axp = s_.ax_prev.data();
+    double* __restrict ayp = s_.ay_prev.data();
+    double* __restrict alp = s_.alpha_prev.data();
+    double* __restrict ax = s_.ax.data();
+    double* __restrict ay = s_.ay.data();
+    double* __restrict al = s_.alpha.data();
+    const double* __restrict xb = x_build_.data();
+    const double* __restrict yb = y_build_.data();
+    const std::int64_t* __restrict forced = last_forced_step_.data();
+    // A particle without force at steps n, n-1 and n-2 ("in free flight") has a_n = a_{n-1}
+    // = 0 and v_{n-1} = v_n exactly, so the AB2 update reduces to x += c1 v - c0 v with
+    // every history array unchanged: the branch below is bit-identical to the full update
+    // and touches a third of the memory.
+    const std::int64_t quiet_before = step_ - 2;
+    // The Verlet test at step n + 1 (under shear about the sheared build positions).
+    const double half_skin = half_skin_now(b, step_ + 1);
+    const double half_skin2 = B::sheared ? half_skin * half_skin : half_skin2_;
+    double shear_shift = 0; // shear_rate (n + 1 - n_build) dt: x drift per unit y_build
+    if constexpr (B::sheared)
+        shear_shift = b.shear_rate * static_cast<double>(step_ + 1 - build_step_) * dt;
+    bool exceeded = B::sheared && half_skin <= 0;
+#pragma omp parallel for schedule(static) reduction(|| : exceeded) num_threads(threads_used_)
+    for (std::int32_t i = 0; i < n; ++i) {
+        if (forced[i] < quiet_before) {
+            x[i] += c1 * vx[i] - c0 * vx[i];
+            y[i] += c1 * vy[i] - c0 * vy[i];
+        } else {
+            // Adams-Bashforth 2: y_{n+1} = y_n + dt (3/2 f_n - 1/2 f_{n-1}).
+            x[i] += c1 * vx[i] - c0 * vxp[i];
+            y[i] += c1 * vy[i] - c0 * vyp[i];
+            vxp[i] = vx[i];
+            vyp[i] = vy[i];
+            vx[i] += c1 * ax[i] - c0 * axp[i];
+            vy[i] += c1 * ay[i] - c0 * ayp[i];
+            om[i] += c1 * al[i] - c0 * alp[i];
+            axp[i] = ax[i];
+            ayp[i] = ay[i];
+            alp[i] = al[i];
+            ax[i] = ay[i] = al[i] = 0.0; // the force pass accumulates into zeroed arrays
+        }
+        double dx = x[i] - xb[i];
+        if constexpr (B::sheared) dx -= shear_shift * yb[i];
+        const double dy = y[i] - yb[i];
+        exceeded = exceeded || dx * dx + dy * dy > half_skin2;
+    }
+    b.advance(dt);
+    return exceeded;
+}
+
+template <class B>
+void SweepEngine::pair_forces(const B& b) {
+    const double d = p_.system.diameter, d2 = d * d;
+    const auto n = static_cast<std::int32_t>(s_.size());
+    const double* __restrict x = s_.x.data();
+    const double* __restrict y = s_.y.data();
+    const std::int32_t* __restrict start = nl_.start.data();
+    const std::int32_t* __restrict nj = nl_.j.data();
+    std::uint8_t* __restrict touching = nl_.touching.data();
+    double* __restrict stretch = nl_.stretch.data();
+    const int nthreads = threads_used_;
+    if (static_cast<int>(thread_buffers_.size()) < nthreads)
+        thread_buffers_.resize(static_cast<std::size_t>(nthreads));
+    const ArraysAccess v = arrays();
+
+    // Phase 1 (parallel over i, contiguous blocks): distance checks and the contact law.
+    // Everything written here belongs to one pair; the forces go to per-thread records.
+#pragma omp parallel num_threads(nthreads)
+    {
+        const int t = nthreads > 1 ? omp_get_thread_num() : 0;
+        auto& rec = thread_buffers_[static_cast<std::size_t>(t)].records;
+        rec.clear();
+#pragma omp for schedule(static)
+        for (std::int32_t i = 0; i < n; ++i) {
+            const double xi = x[i], yi = y[i];
+            for (std::int32_t q = start[i]; q < start[i + 1]; ++q) {
+                const std::int32_t k = nj[q];
+                // Minimum image by branch (the same value as adding the stored image shift,
+                // without reading it: the distance loop is memory-bound).
+                double dx = xi - x[k];
+                double dy = yi - y[k];
+                const int image = b.min_image(dx, dy);
+                const double r2 = dx * dx + dy * dy;
+                if (r2 >= d2) {
+                    if (touching[q]) {
+                        touching[q] = 0;
+                        stretch[q] = 0;
+                    }
+                    continue;
+                }
+                rec.push_back(pair_contact(b, v, i, k, q, dx, dy, r2, image));
+            }
+        }
+    }
+    // Phase 2 (serial, few contacts): apply the forces in pair order.  The threads' blocks
+    // are contiguous and ordered, so this order, and with it every sum, is the serial one:
+    // results do not depend on the thread count.
+    double sums[7] = {0, 0, 0, 0, 0, 0, 0};
+    for (int t = 0; t < nthreads; ++t)
+        apply_pair_records(v, thread_buffers_[static_cast<std::size_t>(t)].records, sums);
+    add_pair_sums(sums);
+}
+
+template <class B>
+void SweepEngine::rebuild(B& b) {
+    const std::size_t n = s_.size();
+    const ArraysAccess v = arrays();
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto ii = static_cast<std::int32_t>(i);
+        if constexpr (B::sheared) wrap_sheared(b, v, ii);
+        s_.x[i] = wrap(s_.x[i], box_.lx);
+        if constexpr (B::periodic_y && !B::sheared) s_.y[i] = b.wrap_y(s_.y[i]);
+    }
+    // Sorted at the first build too: random insertion leaves neighbours far apart in memory.
+    if (static_cast<std::int64_t>(n) >= p_.neighbor.sort_min_particles &&
+        rebuilds_ % p_.neighbor.sort_interval == 0)
+        spatial_sort();
+    x_build_ = s_.x;
+    y_build_ = s_.y;
+    nl_.build(s_.x, s_.y, list_box(), cutoff_);
+    if constexpr (B::kind == BoundaryKind::walls) {
+        b.near.clear();
+        const double reach = b.reach + p_.neighbor.skin;
+        for (std::size_t i = 0; i < n; ++i)
+            if (std::fabs(s_.y[i]) > 0.5 * box_.ly - reach)
+                b.near.push_back(static_cast<std::int32_t>(i));
+    }
+    build_step_ = step_;
+    ++rebuilds_;
+}
+
+} // namespace
+
+std::unique_ptr<Engine> make_sweep_engine(const DemParams& params) {
+    return std::make_unique<SweepEngine>(params);
+}
+
+} // namespace gs::dem
