@@ -69,7 +69,6 @@ void Engine::save(Writer& w) const {
     w.pod(spring_tangential_);
     w.pod(max_overlap_);
     w.pod(max_overlap_particle_);
-    w.pod(frame_term0_);
     save_engine(w);
 }
 
@@ -133,7 +132,6 @@ void Engine::load(Reader& r) {
     r.pod(spring_tangential_);
     r.pod(max_overlap_);
     r.pod(max_overlap_particle_);
-    r.pod(frame_term0_);
     // Structural sanity of the neighbour list (indices in range, CSR monotone).
     for (std::uint64_t i = 0; i < n; ++i)
         if (nl.start[i] > nl.start[i + 1]) corrupt("neighbour list");

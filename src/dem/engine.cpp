@@ -333,24 +333,6 @@ KineticEnergy Engine::kinetic_energy() const {
     return e;
 }
 
-double Engine::frame_term() const {
-    const auto* le = std::get_if<LeesEdwardsBoundary>(&boundary_);
-    if (!le) return 0.0;
-    sync_positions();
-    double vy = 0, yy = 0;
-    for (std::size_t i = 0; i < s_.size(); ++i) {
-        vy += s_.vx[i] * s_.y[i];
-        yy += s_.y[i] * s_.y[i];
-    }
-    const double g = le->shear_rate, m = p_.system.mass;
-    return g * m * vy - 0.5 * g * g * m * yy;
-}
-
-double Engine::boundary_work() const {
-    if (!std::holds_alternative<LeesEdwardsBoundary>(boundary_)) return 0.0;
-    return en_.boundary_contact_work + en_.boundary_wrap_work - (frame_term() - frame_term0_);
-}
-
 WallSums Engine::take_wall_sums() {
     WallSums out;
     if (auto* w = std::get_if<WallsBoundary>(&boundary_)) {

@@ -36,11 +36,9 @@ struct Energetics {
     double dissipated_sliding = 0;
     double tangential_work = 0; // W_t: integral of sum F_t c_t over contacts
     // Lees-Edwards (docs/dem.md, "Energy under Lees-Edwards"): the work of the sliding
-    // images on the disks, in the frame of the box (lab): contacts across the boundary,
-    // integral of sum b U F_x over them (U = shear_rate L_y, b the image), and the jumps of the
-    // kinetic energy when a disk is replaced by its image (u_x -+= U).
-    double boundary_contact_work = 0;
-    double boundary_wrap_work = 0;
+    // boundary on the motion about the shear profile, the integral of -shear_rate A P_xy
+    // (P_xy the whole-box stress, kinetic sum m c_x c_y / A plus contacts sum F_x d_y / A).
+    double boundary_work = 0;
     double dissipated() const {
         return dissipated_normal + dissipated_tangential + dissipated_sliding;
     }
@@ -68,7 +66,7 @@ struct PairRecord {
     double power_normal, power_tangential, tangential_work_rate;
     double spring_normal, spring_tangential;
     double overlap;
-    double boundary_power; // Lees-Edwards: b U F_x across the boundary (else 0)
+    double boundary_power; // Lees-Edwards: -shear_rate F_x d_y (else 0)
 };
 
 // v in the order perm[new] = old, through a reused scratch vector (fresh copies of every array
@@ -129,12 +127,6 @@ class Engine {
     std::int64_t rebuilds() const { return rebuilds_; }
     int threads_used() const { return threads_used_; }
     std::int64_t collisions() const { return collisions_; }
-    // Lees-Edwards (docs/dem.md): the work of the sliding boundary on the velocities about
-    // the shear profile since the start, W_lab - (G - G_0) with W_lab the work in the box
-    // frame (contacts across the boundary and the image replacements) and
-    // G = shear_rate sum m u_x y - shear_rate^2 sum m y^2 / 2 (E_kin,lab - E_kin,peculiar).
-    double boundary_work() const;
-    void start_energy_reference() { frame_term0_ = frame_term(); }
     Energetics energetics() const;
     KineticEnergy kinetic_energy() const;
     double spring_energy() const { return spring_normal_ + spring_tangential_; }
@@ -170,10 +162,23 @@ class Engine {
     template <class B, class Access, class Take>
     void boundary_forces(B& b, const Access& v, Take&& take);
     void begin_force_pass();
+    // kinetic_shear: Lees-Edwards, sum m c_x c_y over the disks at this step (c the velocity
+    // about the shear profile): its part of the work of the sliding boundary.
     template <class B>
-    void end_force_pass(B& b);
+    void end_force_pass(B& b, double kinetic_shear = 0);
+    // sum c_x c_y (c = u - shear_rate y e_x) over the disks `list` (all: nullptr), in order.
+    template <class Access>
+    double kinetic_shear_sum(const LeesEdwardsBoundary& b, const Access& v, std::int32_t count,
+                             const std::int32_t* list = nullptr) const {
+        double sum = 0;
+        for (std::int32_t a = 0; a < count; ++a) {
+            const std::int32_t i = list ? list[a] : a;
+            sum += (v.vx(i) - b.shear_rate * v.y(i)) * v.vy(i);
+        }
+        return sum;
+    }
     // Lees-Edwards: particle i (layout v) replaced by its image inside the box, if it left
-    // it (y, x, u_x and the AB2 history of u_x); the kinetic energy jump is booked.
+    // it (y, x, u_x and the AB2 history of u_x).
     template <class Access>
     void wrap_sheared(const LeesEdwardsBoundary& b, const Access& v, std::int32_t i);
     // The allowed distance of a disk from its build position now: skin/2, less the shear of
@@ -205,8 +210,7 @@ class Engine {
     virtual void before_save() const {}
     virtual void save_engine(core::ByteWriter& w) const = 0;
     virtual void load_engine(core::ByteReader& r) = 0;
-    Box list_box() const;      // the box as the neighbour list is built in now (offset)
-    double frame_term() const; // G above (0 without shear)
+    Box list_box() const; // the box as the neighbour list is built in now (offset)
 
     ArraysAccess arrays() { return {&s_, last_forced_step_.data()}; }
 
@@ -249,7 +253,6 @@ class Engine {
     double spring_normal_ = 0, spring_tangential_ = 0; // stored contact energy at this step
     double max_overlap_ = 0;
     std::int32_t max_overlap_particle_ = -1;
-    double frame_term0_ = 0;
     std::vector<double> sort_scratch_double_; // spatial_sort's permutation buffers
     std::vector<std::int64_t> sort_scratch_int64_;
 };
@@ -290,9 +293,9 @@ PairRecord Engine::pair_contact(const B& b, const Access& v, std::int32_t i, std
     pr.spring_normal = f.spring_normal;
     pr.spring_tangential = f.spring_tangential;
     pr.overlap = g.overlap;
-    // The images give the gas b U F_x per unit time through this contact (F on i, whose
-    // partner's image moves at + b U).
-    pr.boundary_power = B::sheared ? b.image_velocity(image) * f.fx : 0.0;
+    // Its part of the work of the sliding boundary, -shear_rate F_x d_y (docs/dem.md).
+    pr.boundary_power = 0.0;
+    if constexpr (B::sheared) pr.boundary_power = -b.shear_rate * f.fx * dy;
     pr.fresh = fresh;
     return pr;
 }
@@ -330,15 +333,15 @@ void Engine::boundary_forces(B& b, const Access& v, Take&& take) {
 }
 
 template <class B>
-void Engine::end_force_pass(B& b) {
+void Engine::end_force_pass(B& b, double kinetic_shear) {
+    if constexpr (B::sheared) power_now_[3] += -b.shear_rate * p_.system.mass * kinetic_shear;
     // Energy bookkeeping: trapezoidal rule between the previous force pass and this one.
     const double dt = p_.dt;
     if (!first_step_) {
         en_.dissipated_normal += 0.5 * dt * (power_prev_[0] + power_now_[0]);
         en_.dissipated_tangential += 0.5 * dt * (power_prev_[1] + power_now_[1]);
         en_.tangential_work += 0.5 * dt * (power_prev_[2] + power_now_[2]);
-        if constexpr (B::sheared)
-            en_.boundary_contact_work += 0.5 * dt * (power_prev_[3] + power_now_[3]);
+        if constexpr (B::sheared) en_.boundary_work += 0.5 * dt * (power_prev_[3] + power_now_[3]);
         for (int s = 0; s < 2; ++s)
             en_.wall_work[s] += 0.5 * dt * (power_wall_prev_[s] + wall_power_now_[s]);
     }
@@ -355,12 +358,10 @@ template <class Access>
 void Engine::wrap_sheared(const LeesEdwardsBoundary& b, const Access& v, std::int32_t i) {
     const int image = b.image_of(v.y(i));
     if (image == 0) return;
-    const double vx = v.vx(i);
     v.y(i) -= image * box_.ly;
     v.x(i) -= image * b.offset;
     v.vx(i) -= b.image_velocity(image);
     v.vx_prev(i) -= b.image_velocity(image);
-    en_.boundary_wrap_work += 0.5 * p_.system.mass * (v.vx(i) * v.vx(i) - vx * vx);
 }
 
 template <class B>

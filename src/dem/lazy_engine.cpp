@@ -231,6 +231,20 @@ class LazyEngine final : public Engine {
     std::int64_t rebuild_due_ = 0; // the free disks may have moved skin/2 by this step
     std::int64_t integrated_particle_steps_ = 0;
     double build_offset_ = 0; // Lees-Edwards offset at the last rebuild (the list's cells)
+    // Lees-Edwards: sum c_x c_y over the free disks at step n is s0 - shear_rate (s1 + (n -
+    // n_build) s2), their y being linear in n: s0 = sum u_x u_y, s1 = sum u_y (y_a - (n_a -
+    // n_build) h_y), s2 = sum u_y h_y (anchors y_a at n_a).  Kept as disks go free or wake,
+    // summed anew at each rebuild.
+    struct FreeShearSums {
+        double s0 = 0, s1 = 0, s2 = 0;
+    } free_shear_;
+    void free_shear_terms(std::int32_t i, double sign) {
+        const FreeState& f = free_[i];
+        const DiskRecord& r = records_[i];
+        free_shear_.s0 += sign * (r.vx * r.vy);
+        free_shear_.s1 += sign * (r.vy * (f.y - static_cast<double>(f.step - build_step_) * f.hy));
+        free_shear_.s2 += sign * (r.vy * f.hy);
+    }
     mutable std::int64_t synced_step_ = -1;
     // One record per disk (dem/state_access.hpp); the disks whose records changed since the
     // last flush_records(), or all of them (full_flush_).
@@ -376,6 +390,7 @@ void LazyEngine::reset_lazy() {
     reanchor_next_.assign(n, -1);
     reanchor_cell_.assign(n, 0);
     reanchor_budget_ = 0;
+    free_shear_ = FreeShearSums{};
     exceeded_.clear();
     extra_head_.assign(n, -1);
     extra_full_.clear();
@@ -678,6 +693,7 @@ void LazyEngine::merge_woken(std::size_t first) {
 template <class B>
 void LazyEngine::wake(const B&, std::int32_t i, std::int64_t step) {
     if (free_[i].active) return;
+    if constexpr (B::sheared) free_shear_terms(i, -1.0);
     DiskRecord& r = records_[i];
     r.x = free_x(i, step);
     r.y = free_y<B>(i, step);
@@ -792,6 +808,7 @@ void LazyEngine::integrate_active(B& b) {
         free_[i].x = r.x;
         free_[i].y = r.y;
         free_[i].step = n;
+        if constexpr (B::sheared) free_shear_terms(i, 1.0);
         // Latest step at which this disk is still within skin/2 of its build position.
         double dx, dy;
         moved(r, shift_n, dx, dy);
@@ -859,10 +876,8 @@ void LazyEngine::wrap_free_sheared(const LeesEdwardsBoundary& b, std::int32_t i)
     const int image = b.image_of(y);
     if (image == 0) return;
     DiskRecord& r = records_[i];
-    const double vx = r.vx;
     r.vx -= b.image_velocity(image);
     r.vx_prev = r.vx; // (free: v_{n-1} = v_n)
-    en_.boundary_wrap_work += 0.5 * p_.system.mass * (r.vx * r.vx - vx * vx);
     const double c1 = 1.5 * p_.dt, c0 = 0.5 * p_.dt;
     f.x = x - image * b.offset;
     f.y = y - image * box_.ly;
@@ -999,6 +1014,11 @@ void LazyEngine::rebuild_lazy(B& b) {
         rec = records_.data();
         blocks(build_positions);
     }
+    if constexpr (B::sheared) {
+        free_shear_ = FreeShearSums{};
+        for (std::int32_t i = 0; i < n; ++i)
+            if (!free_[i].active) free_shear_terms(i, 1.0);
+    }
     trigger_count_.assign(static_cast<std::size_t>(kMaxInterval), 0);
     for (int t = 0; t < nthreads; ++t) {
         const auto& tb = thread_buffers_[static_cast<std::size_t>(t)];
@@ -1109,7 +1129,18 @@ void LazyEngine::compute_forces(B& b) {
         });
         merge_woken(active_before);
     }
-    end_force_pass(b);
+    double kinetic_shear = 0;
+    if constexpr (B::sheared) {
+        const double free_part =
+            free_shear_.s0 -
+            b.shear_rate *
+                (free_shear_.s1 + static_cast<double>(step_ - build_step_) * free_shear_.s2);
+        kinetic_shear =
+            kinetic_shear_sum(b, records(), static_cast<std::int32_t>(active_list_.size()),
+                              active_list_.data()) +
+            free_part;
+    }
+    end_force_pass(b, kinetic_shear);
 }
 
 template <class B>
@@ -1275,6 +1306,7 @@ void LazyEngine::save_engine(core::ByteWriter& w) const {
     w.pod(rebuild_due_);
     w.pod(integrated_particle_steps_);
     w.pod(build_offset_);
+    w.pod(free_shear_);
     w.pod(static_cast<std::uint64_t>(calendar_.size()));
     for (const auto& bucket : calendar_)
         w.vec(bucket);
@@ -1290,6 +1322,7 @@ void LazyEngine::load_engine(core::ByteReader& r) {
     r.pod(rebuild_due_);
     r.pod(integrated_particle_steps_);
     r.pod(build_offset_);
+    r.pod(free_shear_);
     std::uint64_t buckets;
     r.pod(buckets);
     if (buckets > (1u << 20)) throw std::invalid_argument("checkpoint: corrupt wake calendar");

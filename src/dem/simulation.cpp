@@ -1,6 +1,7 @@
 #include "dem/simulation.hpp"
 
 #include <stdexcept>
+#include <type_traits>
 
 namespace gs::dem {
 
@@ -13,14 +14,12 @@ std::unique_ptr<Engine> make_engine(const DemParams& p) {
 Simulation::Simulation(const DemParams& params) : engine_(make_engine(params)) {
     engine_->place_random();
     engine_->reset_history();
-    engine_->start_energy_reference();
 }
 
 Simulation::Simulation(const DemParams& params, const Particles& initial)
     : engine_(make_engine(params)) {
     engine_->set_state(initial);
     engine_->reset_history();
-    engine_->start_energy_reference();
 }
 
 Simulation::Simulation(const DemParams& params, RestoreTag) : engine_(make_engine(params)) {}
@@ -51,8 +50,31 @@ double Simulation::min_image_x(double dx) const {
     return dx - lx * std::round(dx / lx);
 }
 
+Particles Simulation::state_in_box() const {
+    Particles s = particles();
+    const double lx = box().lx;
+    std::visit(
+        [&](const auto& b) {
+            using B = std::decay_t<decltype(b)>;
+            for (std::size_t i = 0; i < s.size(); ++i) {
+                if constexpr (B::sheared) {
+                    const int image = b.image_of(s.y[i]);
+                    s.y[i] -= image * box().ly;
+                    s.x[i] -= image * b.offset;
+                    s.vx[i] -= b.image_velocity(image);
+                    s.vx_prev[i] -= b.image_velocity(image);
+                } else if constexpr (B::periodic_y) {
+                    s.y[i] = b.wrap_y(s.y[i]);
+                }
+                s.x[i] = wrap(s.x[i], lx);
+            }
+        },
+        engine_->boundary());
+    return s;
+}
+
 double Simulation::boundary_work() const {
-    return engine_->boundary_work();
+    return engine_->energetics().boundary_work;
 }
 
 } // namespace gs::dem

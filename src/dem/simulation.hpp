@@ -43,6 +43,10 @@ class Simulation {
 
     // Walls (the channel): the rows, their disks; the contacts with them.
     const Wall& wall(int side) const { return walls().rows[side]; }
+    // The state with every disk in the box: x in [0, L_x), y in [-L_y/2, L_y/2) (between
+    // rebuilds the engines let positions leave it); under Lees-Edwards a disk outside is
+    // replaced by its image (x -+ offset, u_x -+ shear_rate L_y).  A copy (outputs, tests).
+    Particles state_in_box() const;
     int wall_disk_count() const { return walls_or_null() ? walls().disk_count : 0; }
     double wall_disk_spacing() const { return walls_or_null() ? walls().disk_spacing : 0.0; }
     const std::vector<WallContact>& wall_contacts() const;
@@ -61,8 +65,9 @@ class Simulation {
     KineticEnergy kinetic_energy() const { return engine_->kinetic_energy(); }
     // Stored energy of all contact springs (normal + tangential) at the current step.
     double spring_energy() const { return engine_->spring_energy(); }
-    // Lees-Edwards: the work of the sliding boundary on the velocities about the shear profile
-    // since t = 0 (docs/dem.md): the balance E_kin + E_spring - E(0) = W - D then holds.
+    // Lees-Edwards: the work of the sliding boundary on the motion about the shear profile
+    // since t = 0, the integral of -shear_rate A P_xy (docs/dem.md): the balance
+    // E_kin + E_spring - E(0) = W - D then holds.
     double boundary_work() const;
     // Pairs that started touching since t = 0 (collisions; each involves two disks).
     std::int64_t collisions() const { return engine_->collisions(); }

@@ -51,7 +51,10 @@ class SweepEngine final : public Engine {
         begin_force_pass();
         pair_forces(b);
         boundary_forces(b, arrays(), [](std::int32_t) { return true; });
-        end_force_pass(b);
+        double kinetic_shear = 0;
+        if constexpr (B::sheared)
+            kinetic_shear = kinetic_shear_sum(b, arrays(), static_cast<std::int32_t>(s_.size()));
+        end_force_pass(b, kinetic_shear);
     }
     template <class B, class Access>
     void restart(B& b, const Access& v) {
