@@ -4,8 +4,10 @@
 // docs/hydro.md).  This file only reads the configuration and input profiles and writes the
 // outputs; the physics is in gs::hydro.
 #include "cli/common.hpp"
+#include "cli/kinetic_config.hpp"
 #include "cli/registry.hpp"
 #include "core/io.hpp"
+#include "core/paper_values.hpp"
 #include "hydro/hydro_solver.hpp"
 #include "hydro/initial_profile.hpp"
 
@@ -88,12 +90,15 @@ ProfileColumns read_profile_columns(const fs::path& path) {
     return c;
 }
 
-void check_initial_domain(const hydro::FieldProfile& p, const std::string& source) {
+void check_initial_domain(const hydro::FieldProfile& p, const std::string& source,
+                          const kinetic::Closures& closures) {
+    const double nu_max = closures.g.singular_fraction();
     for (std::size_t j = 0; j < p.y.size(); ++j) {
-        if (!(p.nu[j] > 0.0 && p.nu[j] < 0.82))
+        if (!(p.nu[j] > 0.0 && p.nu[j] < nu_max))
             throw InputError(fmt::format("{}: the initial area fraction nu = {:.6g} at y = {} is "
-                                         "outside the kinetic model's range (0, 0.82)",
-                                         source, p.nu[j], p.y[j]));
+                                         "outside the kinetic model's range (0, {}) ({} g)",
+                                         source, p.nu[j], p.y[j], nu_max,
+                                         kinetic::to_string(closures.g.model)));
         if (!(p.theta[j] > 0.0))
             throw InputError(fmt::format("{}: the initial temperature theta = {:.6g} at y = {} is "
                                          "not positive",
@@ -117,6 +122,8 @@ json summary_json(const hydro::HydroSummary& s, const hydro::HydroParameters& p)
     j["channel_width"] = p.grid.channel_width;
     j["time_step"] = p.integrator.time_step;
     j["restitution"] = p.physics.restitution;
+    j["radial_distribution"] = kinetic::to_string(p.physics.closures.g.model);
+    j["dissipation"] = kinetic::to_string(p.physics.closures.chi.model);
     j["roughness_phi"] = p.physics.wall.roughness;
     j["hardness_Phi"] = p.physics.wall.hardness;
     j["wall_prefactor"] = p.physics.wall.prefactor;
@@ -156,64 +163,82 @@ int run_hydro_command(const HydroOptions& o) {
     p.integrator.kind = parse_integrator(
         cfg, o.integrator.empty() ? cfg.get_string("hydro.integrator", "rk4") : o.integrator);
 
-    const double width = cfg.get_double("system.channel_width", 180.0);
+    const double width = cfg.get_double("system.channel_width", paper::channel_width);
     core::require_positive(cfg, "system.channel_width", width);
-    const double nu_bar = cfg.get_double("system.area_fraction", 0.121);
-    core::require_range(cfg, "system.area_fraction", nu_bar, 1e-6, 0.8);
-    const double h = cfg.get_double("hydro.grid_spacing", 1.0);
-    core::require_positive(cfg, "hydro.grid_spacing", h);
-    const long intervals = std::lround(width / h);
-    if (intervals < 4 || std::abs(intervals * h - width) > 1e-9 * width)
-        cfg.fail(
-            "hydro.grid_spacing",
-            fmt::format("must divide system.channel_width = {} into at least 4 intervals", width));
+    const double nu_bar = cfg.get_double("system.area_fraction", paper::mean_area_fraction);
+    const double h = cfg.get_double("hydro.grid_spacing", paper::hydro_grid_spacing);
+    // 4 to 1e6 intervals (the state holds ~8 doubles per node)
+    const auto intervals = core::count_for(cfg, "hydro.grid_spacing", width, h, 4, 1'000'000);
+    if (std::abs(static_cast<double>(intervals) * h - width) > 1e-9 * width)
+        cfg.fail("hydro.grid_spacing",
+                 fmt::format("must divide system.channel_width = {} into a whole number of "
+                             "intervals (got {})",
+                             width, h));
     p.grid.channel_width = width;
     p.grid.intervals = static_cast<int>(intervals);
 
-    p.physics.restitution = cfg.get_double("kinetic.restitution", 0.798);
-    core::require_range(cfg, "kinetic.restitution", p.physics.restitution, 0.0, 1.0);
-    p.physics.wall.roughness = cfg.get_double("hydro.roughness", 0.20);
-    core::require_nonnegative(cfg, "hydro.roughness", p.physics.wall.roughness);
-    p.physics.wall.hardness = cfg.get_double("hydro.hardness", 0.24);
-    core::require_nonnegative(cfg, "hydro.hardness", p.physics.wall.hardness);
-    p.physics.wall.prefactor = cfg.get_double("hydro.wall_prefactor", std::numbers::pi / 4.0);
-    core::require_positive(cfg, "hydro.wall_prefactor", p.physics.wall.prefactor);
+    p.physics.restitution = restitution_from_config(cfg);
+    p.physics.closures = closures_from_config(cfg);
+    core::require_range(cfg, "system.area_fraction", nu_bar, 1e-6,
+                        0.99 * p.physics.closures.g.singular_fraction());
+    p.physics.wall = johnson_jackson_from_config(cfg);
     p.physics.simplified_keeps_inelastic_gradients =
         cfg.get_bool("hydro.simplified_keeps_inelastic_gradients", false);
 
-    p.integrator.time_step = cfg.get_double("hydro.time_step", 0.01);
+    p.integrator.time_step = cfg.get_double("hydro.time_step", paper::hydro_time_step);
     core::require_positive(cfg, "hydro.time_step", p.integrator.time_step);
     p.integrator.relative_tolerance = cfg.get_double("hydro.rtol", 1e-6);
     core::require_positive(cfg, "hydro.rtol", p.integrator.relative_tolerance);
     p.integrator.absolute_tolerance = cfg.get_double("hydro.atol", 1e-10);
     core::require_positive(cfg, "hydro.atol", p.integrator.absolute_tolerance);
 
-    const double init_time = o.init_time ? *o.init_time : cfg.get_double("hydro.init_time", 20.0);
+    const double init_time =
+        o.init_time ? *o.init_time : cfg.get_double("hydro.init_time", paper::hydro_init_time);
+    if (!(init_time >= 0) || !std::isfinite(init_time))
+        cfg.fail(o.init_time ? "--init-time" : "hydro.init_time",
+                 fmt::format("must be a finite time >= 0 (got {})", init_time));
     p.start_time = cfg.get_double("hydro.start_time", init_time);
+    if (!(p.start_time >= 0))
+        cfg.fail("hydro.start_time", fmt::format("must not be negative (got {})", p.start_time));
     p.output_times = cfg.get_double_array("hydro.output_times", {20.0, 60.0, 380.0});
+    // Every output time a whole number of at most 1e12 RK4 steps from t = 0 (the run's step
+    // count cannot overflow), at most 1e5 of them (a profile file each).
+    (void)core::steps_for_times(cfg, "hydro.output_times", p.output_times, p.integrator.time_step);
     bool any_output = false;
-    for (double t : p.output_times)
+    double t_last = p.start_time;
+    for (double t : p.output_times) {
         any_output = any_output || t >= p.start_time;
+        t_last = std::max(t_last, t);
+    }
     if (!any_output)
         cfg.fail("hydro.output_times",
                  fmt::format("no time at or after the start time {}", p.start_time));
     p.report_interval = cfg.get_double("hydro.report_interval", 1.0);
     core::require_positive(cfg, "hydro.report_interval", p.report_interval);
+    // one history.csv row per report: at most 1e7
+    if ((t_last - p.start_time) / p.report_interval > 1e7)
+        cfg.fail("hydro.report_interval",
+                 fmt::format("{} gives {:.3g} reports (history.csv rows) from t = {} to {}; at "
+                             "most 1e7",
+                             p.report_interval, (t_last - p.start_time) / p.report_interval,
+                             p.start_time, t_last));
     p.steady_tolerance = cfg.get_double("hydro.steady_tolerance", 1e-8);
     core::require_positive(cfg, "hydro.steady_tolerance", p.steady_tolerance);
     p.stop_when_steady = o.until_steady || cfg.get_bool("hydro.stop_when_steady", false);
 
     const double perturbation = cfg.get_double("hydro.init_perturbation", 0.01);
+    if (!(std::abs(perturbation) < 1))
+        cfg.fail("hydro.init_perturbation",
+                 fmt::format("must lie in (-1, 1) (got {})", perturbation));
     const double theta0 = cfg.get_double("hydro.init_theta", 1.0);
     core::require_positive(cfg, "hydro.init_theta", theta0);
     const double shear0 = cfg.get_double("hydro.init_shear", 1.0);
-    const int even_degree = static_cast<int>(cfg.get_int("hydro.fit_even_degree", 6));
-    const int odd_degree = static_cast<int>(cfg.get_int("hydro.fit_odd_degree", 5));
-    if (even_degree < 0 || even_degree % 2 != 0)
-        cfg.fail("hydro.fit_even_degree", "must be an even number >= 0");
-    if (odd_degree < 1 || odd_degree % 2 != 1)
-        cfg.fail("hydro.fit_odd_degree", "must be an odd number >= 1");
-    cfg.check_all_used_in({"hydro"});
+    const int even_degree =
+        static_cast<int>(core::get_count(cfg, "hydro.fit_even_degree", 6, 0, 20));
+    const int odd_degree = static_cast<int>(core::get_count(cfg, "hydro.fit_odd_degree", 5, 1, 21));
+    if (even_degree % 2 != 0) cfg.fail("hydro.fit_even_degree", "must be an even number >= 0");
+    if (odd_degree % 2 != 1) cfg.fail("hydro.fit_odd_degree", "must be an odd number >= 1");
+    cfg.check_all_used_in({"hydro", "kinetic", "johnson_jackson"});
 
     // Initial condition.
     hydro::FieldProfile initial;
@@ -228,7 +253,7 @@ int run_hydro_command(const HydroOptions& o) {
             throw InputError(fmt::format("{}: {}", o.init_file, e.what()));
         }
         init_info = {{"kind", "profile"}, {"file", o.init_file}};
-        check_initial_domain(initial, o.init_file);
+        check_initial_domain(initial, o.init_file, p.physics.closures);
     } else if (!o.init_dem.empty()) {
         const fs::path file =
             fs::path(o.init_dem) / "profiles" / ("t=" + time_label(init_time) + ".csv");
@@ -252,7 +277,7 @@ int run_hydro_command(const HydroOptions& o) {
                        {"u_x", fit_json(fit->u_x)},
                        {"u_y", fit_json(fit->u_y)},
                        {"theta", fit_json(fit->theta)}}}};
-        check_initial_domain(initial, file.string() + " (polynomial fit)");
+        check_initial_domain(initial, file.string() + " (polynomial fit)", p.physics.closures);
     } else {
         initial = hydro::analytic_initial_profile(p.grid, nu_bar, perturbation, theta0, shear0);
         init_info = {{"kind", "analytic"},
@@ -260,7 +285,8 @@ int run_hydro_command(const HydroOptions& o) {
                      {"perturbation", perturbation},
                      {"theta", theta0},
                      {"shear_fraction", shear0}};
-        check_initial_domain(initial, cfg.source() + " [hydro] analytic initial profile");
+        check_initial_domain(initial, cfg.source() + " [hydro] analytic initial profile",
+                             p.physics.closures);
     }
 
     const fs::path out = o.out;
@@ -270,7 +296,6 @@ int run_hydro_command(const HydroOptions& o) {
 
     core::CsvWriter history(out / "history.csv", {"t", "steps", "residual_norm"});
     auto last_print = std::chrono::steady_clock::now();
-    const double t_last = *std::max_element(p.output_times.begin(), p.output_times.end());
     auto on_profile = [&](const hydro::ProfileSnapshot& s) {
         write_profile(out / "profiles" / ("t=" + time_label(s.time) + ".csv"), s);
     };
@@ -364,10 +389,12 @@ Registrar reg(
             "* (1 + hydro.init_perturbation cos(2 pi y / Delta)), theta = hydro.init_theta, "
             "u_x = hydro.init_shear * 2 y / Delta, u_y = 0.\n"
             "Keys read: system.channel_width (180), system.area_fraction (0.121), "
-            "kinetic.restitution (0.798), and in [hydro]: model, integrator, grid_spacing (1), "
-            "time_step (0.01), rtol (1e-6), atol (1e-10), roughness (phi, 0.20), hardness "
-            "(Phi, 0.24), wall_prefactor (pi/4 of eqs. 8.4, 8.7), "
-            "simplified_keeps_inelastic_gradients (false), init_time (20), start_time "
+            "kinetic.restitution (the paper's e), kinetic.radial_distribution (volfson | "
+            "henderson | torquato, default volfson: the paper's g), kinetic.dissipation "
+            "(jenkins_richman | printed, default jenkins_richman), [johnson_jackson] roughness "
+            "(phi, 0.20), hardness (Phi, 0.24), prefactor (pi/4 of eqs. 8.4, 8.7), and in "
+            "[hydro]: model, integrator, grid_spacing (1), time_step (0.01), rtol (1e-6), atol "
+            "(1e-10), simplified_keeps_inelastic_gradients (false), init_time (20), start_time "
             "(= init_time), output_times ([20, 60, 380]), report_interval (1), "
             "steady_tolerance (1e-8), stop_when_steady (false), init_perturbation (0.01), "
             "init_theta (1), init_shear (1), fit_even_degree (6), fit_odd_degree (5).\n"

@@ -3,6 +3,7 @@
 // give p and tau), and a least-squares fit of p and tau to a measured profile.  The physics is
 // in src/steady/; this file reads options, calls it and writes the files.
 #include "cli/common.hpp"
+#include "cli/kinetic_config.hpp"
 #include "cli/registry.hpp"
 #include "core/io.hpp"
 #include "steady/fit.hpp"
@@ -45,6 +46,8 @@ json summary_json(const steady::SteadySummary& s) {
     j["p"] = s.pressure;
     j["tau"] = s.shear_stress;
     j["e"] = s.restitution;
+    j["radial_distribution"] = kinetic::to_string(s.closures.g.model);
+    j["dissipation"] = kinetic::to_string(s.closures.chi.model);
     j["method"] = steady::to_string(s.method);
     j["shape"] = steady::to_string(s.shape);
     j["uniform"] = s.uniform;
@@ -81,27 +84,40 @@ void write_profile(const fs::path& out, const steady::SteadyProfile& pr) {
 int run_steady(const SteadyOptions& o) {
     auto cfg = load_config(o.config, o.sets);
     steady::SteadyParameters sp;
-    sp.channel_width = cfg.get_double("system.channel_width", 180.0);
-    sp.mean_fraction = cfg.get_double("system.area_fraction", 0.121);
-    sp.restitution = cfg.get_double("kinetic.restitution", 0.798);
-    sp.pressure = cfg.get_double("steady.pressure", 0.1);
-    sp.shear_stress = cfg.get_double("steady.shear_stress", -0.0017);
+    sp.channel_width = cfg.get_double("system.channel_width", sp.channel_width);
+    sp.mean_fraction = cfg.get_double("system.area_fraction", sp.mean_fraction);
+    core::require_positive(cfg, "system.channel_width", sp.channel_width);
+    sp.restitution = restitution_from_config(cfg);
+    sp.closures = closures_from_config(cfg);
+    if (!(sp.mean_fraction > 0 && sp.mean_fraction < sp.closures.g.singular_fraction()))
+        cfg.fail("system.area_fraction",
+                 fmt::format("must lie in (0, {}) for the {} radial distribution (got {})",
+                             sp.closures.g.singular_fraction(),
+                             kinetic::to_string(sp.closures.g.model), sp.mean_fraction));
+    auto wall = johnson_jackson_from_config(cfg);
+    sp.pressure = cfg.get_double("steady.pressure", sp.pressure);
+    sp.shear_stress = cfg.get_double("steady.shear_stress", sp.shear_stress);
     const std::optional<double> cfg_eps = cfg.find_double("steady.epsilon");
-    sp.grid_points = int(cfg.get_int("steady.grid_points", 1801));
+    // output grid: at least 11 points, at most 1e7 (memory: ~10 doubles per point)
+    sp.grid_points =
+        static_cast<int>(core::get_count(cfg, "steady.grid_points", 1801, 11, 10'000'000));
     std::string method = cfg.get_string("steady.method", "quadrature");
     std::string shape = cfg.get_string("steady.shape", "auto");
     std::string boundary = cfg.get_string("steady.boundary", "stresses");
-    double phi = cfg.get_double("steady.roughness", 0.20);
-    double Phi = cfg.get_double("steady.hardness", 0.24);
     std::string fit_path = cfg.get_string("steady.fit_profile", "");
-    cfg.check_all_used_in({"steady", "kinetic"});
+    cfg.check_all_used_in({"steady", "kinetic", "johnson_jackson"});
 
     if (!o.method.empty()) method = o.method;
     if (!o.shape.empty()) shape = o.shape;
     if (!o.fit.empty()) fit_path = o.fit;
-    if (o.phi) phi = *o.phi;
-    if (o.Phi) Phi = *o.Phi;
-    if (o.points) sp.grid_points = *o.points;
+    if (o.phi) wall.roughness = *o.phi;
+    if (o.Phi) wall.hardness = *o.Phi;
+    if (o.points) {
+        if (*o.points < 11 || *o.points > 10'000'000)
+            throw InputError(
+                fmt::format("--points: must lie in [11, 10000000] (got {})", *o.points));
+        sp.grid_points = *o.points;
+    }
     if (o.wall_conditions) boundary = "johnson_jackson";
     if (boundary != "stresses" && boundary != "johnson_jackson")
         throw InputError(fmt::format(
@@ -117,19 +133,41 @@ int run_steady(const SteadyOptions& o) {
             throw InputError(fmt::format("epsilon = {}: must be >= 0", *eps));
         sp.shear_stress = -sp.pressure * std::sqrt(*eps); // top wall moves at +U/2: tau < 0
     }
-    if (!(sp.pressure > 0)) throw InputError(fmt::format("p = {}: must be > 0", sp.pressure));
-    if (!(phi > 0) || !(Phi >= 0))
-        throw InputError(fmt::format("steady.roughness = {} must be > 0 and steady.hardness = "
-                                     "{} >= 0",
-                                     phi, Phi));
+    if (!(sp.pressure > 0) || !std::isfinite(sp.pressure))
+        throw InputError(fmt::format("p = {}: must be > 0 (steady.pressure or --p)", sp.pressure));
+    if (!std::isfinite(sp.shear_stress))
+        throw InputError(fmt::format("tau = {}: must be finite (steady.shear_stress or --tau)",
+                                     sp.shear_stress));
+    if (boundary == "johnson_jackson" && (!(wall.roughness > 0) || !(wall.hardness >= 0) ||
+                                          !std::isfinite(wall.roughness + wall.hardness)))
+        throw InputError(fmt::format("the Johnson-Jackson wall needs roughness phi = {} > 0 "
+                                     "(johnson_jackson.roughness or --phi) and hardness Phi = {} "
+                                     ">= 0 (johnson_jackson.hardness or --Phi)",
+                                     wall.roughness, wall.hardness));
     const int modes = (boundary == "johnson_jackson") + !fit_path.empty();
     if (modes > 1) throw InputError("--wall-conditions and --fit exclude each other");
+    steady::check_parameters(sp); // before anything is written
+    // The profile to fit is read before anything is written, too.
+    steady::MeasuredProfile measured;
+    if (!fit_path.empty()) {
+        const auto table = core::read_csv(fit_path);
+        measured.y = table.col("y");
+        measured.nu = table.col("nu");
+        measured.theta = table.col("theta");
+        measured.u_x = table.col("u_x");
+        if (table.has("nu_err") || table.has("theta_err") || table.has("u_x_err")) {
+            measured.nu_error = table.col("nu_err");
+            measured.theta_error = table.col("theta_err");
+            measured.u_x_error = table.col("u_x_err");
+        }
+    }
 
     const fs::path out = o.out;
     prepare_output_dir(out,
                        cfg.canonical_text() +
-                           fmt::format("\n#{} {} {} {} {} {} {} {}", sp.pressure, sp.shear_stress,
-                                       method, shape, boundary, phi, Phi, fit_path) +
+                           fmt::format("\n#{} {} {} {} {} {} {} {} {}", sp.pressure,
+                                       sp.shear_stress, method, shape, boundary, wall.roughness,
+                                       wall.hardness, wall.prefactor, fit_path) +
                            fmt::format(" {}", sp.grid_points),
                        "steady", o.force);
 
@@ -140,29 +178,19 @@ int run_steady(const SteadyOptions& o) {
     steady::SteadyProfile profile;
     try {
         if (boundary == "johnson_jackson") {
-            const auto jj = steady::solve_steady_johnson_jackson(sp, {phi, Phi});
+            const auto jj = steady::solve_steady_johnson_jackson(sp, wall);
             profile = jj.profile;
             j.update(summary_json(profile.summary));
             j["mode"] = "johnson_jackson";
-            j["johnson_jackson"] = {{"phi", phi},
-                                    {"Phi", Phi},
+            j["johnson_jackson"] = {{"phi", wall.roughness},
+                                    {"Phi", wall.hardness},
+                                    {"prefactor", wall.prefactor},
                                     {"momentum_residual", jj.momentum_residual},
                                     {"energy_residual", jj.energy_residual},
                                     {"epsilon_roots_found", jj.epsilon_roots},
                                     {"evaluations", jj.evaluations}};
         } else if (!fit_path.empty()) {
-            const auto table = core::read_csv(fit_path);
-            steady::MeasuredProfile m;
-            m.y = table.col("y");
-            m.nu = table.col("nu");
-            m.theta = table.col("theta");
-            m.u_x = table.col("u_x");
-            if (table.has("nu_err") || table.has("theta_err") || table.has("u_x_err")) {
-                m.nu_error = table.col("nu_err");
-                m.theta_error = table.col("theta_err");
-                m.u_x_error = table.col("u_x_err");
-            }
-            const auto f = steady::fit_steady_profile(m, sp);
+            const auto f = steady::fit_steady_profile(measured, sp);
             profile = f.profile;
             j.update(summary_json(profile.summary));
             j["mode"] = "fit";
@@ -244,9 +272,11 @@ Registrar reg(
                      "close the problem with the Johnson-Jackson wall conditions and solve for p "
                      "and tau (steady.boundary = \"johnson_jackson\")");
         sub.add_option("--phi", o->phi,
-                       "wall roughness phi of eq. (8.4) (default steady.roughness, 0.20)");
+                       "wall roughness phi of eq. (8.4) (default johnson_jackson.roughness, "
+                       "the paper's 0.20)");
         sub.add_option("--Phi", o->Phi,
-                       "wall hardness Phi of eq. (8.7) (default steady.hardness, 0.24)");
+                       "wall hardness Phi of eq. (8.7) (default johnson_jackson.hardness, the "
+                       "paper's 0.24)");
         sub.add_option("--fit", o->fit,
                        "fit p and tau to a measured profile: CSV with columns y, nu, theta, u_x "
                        "(optional nu_err, theta_err, u_x_err); --p/--tau are the start values "
@@ -262,7 +292,12 @@ Registrar reg(
         sub.add_flag("--force", o->force, "overwrite an output directory of another configuration");
         sub.add_flag("--quiet,-q", o->quiet, "no summary on stdout");
         sub.footer("Reads system.channel_width (Delta), system.area_fraction (nu_bar), "
-                   "kinetic.restitution (e) and the [steady] keys.\n"
+                   "kinetic.restitution (e), kinetic.radial_distribution (volfson | henderson "
+                   "| torquato, default volfson: the paper's g), kinetic.dissipation "
+                   "(jenkins_richman | printed, default jenkins_richman; printed is the paper's "
+                   "Section III, half of it: docs/kinetic.md), [johnson_jackson] roughness, "
+                   "hardness, prefactor (pi/4) and the [steady] keys: pressure, shear_stress, "
+                   "epsilon, method, shape, grid_points, boundary, fit_profile.\n"
                    "Writes steady.csv (y, nu, theta, u_x, du_x_dy, dnu_dy, q_y) and "
                    "summary.json (nu_center, nu_wall, theta_center, theta_wall, u_x_wall, "
                    "cluster_width, epsilon, p, tau, e, method, residual, energy budget; the "

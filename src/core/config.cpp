@@ -228,9 +228,10 @@ void Config::check_all_used_in(const std::vector<std::string>& sections) const {
             fail(k, "unknown key (misspelled, or not used by this command)");
     }
     // A top-level section nobody knows about is a typo too.
-    static const char* known[] = {"system", "particle", "contact",  "wall",      "init",
-                                  "run",    "output",   "neighbor", "kinetic",   "steady",
-                                  "hydro",  "fields",   "collide",  "reproduce", "checkpoint"};
+    static const char* known[] = {"system",  "particle",  "contact",    "wall",
+                                  "init",    "run",       "output",     "neighbor",
+                                  "kinetic", "steady",    "hydro",      "fields",
+                                  "collide", "reproduce", "checkpoint", "johnson_jackson"};
     for (const auto& k : leaves) {
         auto top = k.substr(0, k.find('.'));
         bool ok = false;
@@ -255,6 +256,61 @@ void require_nonnegative(Config& c, std::string_view key, double value) {
 void require_range(Config& c, std::string_view key, double value, double lo, double hi) {
     if (!(value >= lo && value <= hi))
         c.fail(key, fmt::format("must lie in [{}, {}] (got {})", lo, hi, value));
+}
+
+std::int64_t get_count(Config& c, std::string_view key, std::int64_t fallback, std::int64_t lo,
+                       std::int64_t hi) {
+    const std::int64_t v = c.get_int(key, fallback);
+    if (v < lo || v > hi)
+        c.fail(key, fmt::format("must be an integer in [{}, {}] (got {})", lo, hi, v));
+    return v;
+}
+
+std::int64_t steps_for(const Config& c, std::string_view key, double t, double dt,
+                       std::int64_t min_steps, std::int64_t max_steps) {
+    if (!std::isfinite(t) || t < 0)
+        c.fail(key, fmt::format("must be a finite time >= 0 (got {})", t));
+    if (!(dt > 0) || !std::isfinite(dt))
+        c.fail(key, fmt::format("the time step dt = {} is not a positive number", dt));
+    const double steps = t / dt;
+    if (!(steps <= static_cast<double>(max_steps) + 0.5))
+        c.fail(key, fmt::format("{} is {:.4g} steps of dt = {}, more than the limit of {} steps", t,
+                                steps, dt, max_steps));
+    const auto n = static_cast<std::int64_t>(std::llround(steps));
+    if (n < min_steps)
+        c.fail(key, fmt::format("{} is {} steps of dt = {}; it must be at least {} step{} "
+                                "(>= {})",
+                                t, n, dt, min_steps, min_steps == 1 ? "" : "s",
+                                (static_cast<double>(min_steps) - 0.5) * dt));
+    return n;
+}
+
+std::vector<std::int64_t> steps_for_times(const Config& c, std::string_view key,
+                                          const std::vector<double>& times, double dt,
+                                          std::int64_t max_steps) {
+    if (times.size() > static_cast<std::size_t>(max_list_entries))
+        c.fail(key, fmt::format("{} times: at most {}", times.size(), max_list_entries));
+    std::vector<std::int64_t> out;
+    out.reserve(times.size());
+    for (std::size_t i = 0; i < times.size(); ++i) {
+        const double t = times[i];
+        if (!std::isfinite(t) || t < 0)
+            c.fail(key, fmt::format("entry {} is {}: times must be finite and >= 0", i + 1, t));
+        out.push_back(steps_for(c, key, t, dt, 0, max_steps));
+    }
+    return out;
+}
+
+std::int64_t count_for(const Config& c, std::string_view key, double length, double size,
+                       std::int64_t lo, std::int64_t hi) {
+    if (!(size > 0) || !std::isfinite(size))
+        c.fail(key, fmt::format("must be a positive length (got {})", size));
+    const double n = std::round(length / size);
+    if (!(n >= static_cast<double>(lo) && n <= static_cast<double>(hi)))
+        c.fail(key, fmt::format("{} divides the length {} into {:.4g} parts; it must give "
+                                "between {} and {}",
+                                size, length, n, lo, hi));
+    return static_cast<std::int64_t>(n);
 }
 
 std::string hash_hex(std::string_view text) {

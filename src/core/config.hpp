@@ -63,6 +63,31 @@ void require_positive(Config& c, std::string_view key, double value);
 void require_nonnegative(Config& c, std::string_view key, double value);
 void require_range(Config& c, std::string_view key, double value, double lo, double hi);
 
+// ---- Counts derived from configuration values (steps, rows, slabs, grid points) ----
+// A number that becomes a count is range-checked where it is read, with an error naming the
+// key (InputError, exit 2), before anything is written: `--set run.t_end=1e300` must not
+// overflow a step count into 0 steps.  The limits are far above any run of this code and far
+// below where a 64-bit count (or an allocation) overflows.
+inline constexpr std::int64_t max_step_count = 1'000'000'000'000; // 1e12 steps
+inline constexpr std::int64_t max_list_entries = 100'000;         // times in a list, rows
+
+// An integer key that is a count: its value (or the fallback) must lie in [lo, hi].
+std::int64_t get_count(Config& c, std::string_view key, std::int64_t fallback, std::int64_t lo,
+                       std::int64_t hi);
+// The number of steps of length dt in the duration t (the value of `key`), rounded to the
+// nearest: t must be finite and >= 0 and the count must lie in [min_steps, max_steps]
+// (min_steps = 1: an interval of at least one step).
+std::int64_t steps_for(const Config& c, std::string_view key, double t, double dt,
+                       std::int64_t min_steps = 0, std::int64_t max_steps = max_step_count);
+// steps_for for every entry of a list of times (at most max_list_entries of them).
+std::vector<std::int64_t> steps_for_times(const Config& c, std::string_view key,
+                                          const std::vector<double>& times, double dt,
+                                          std::int64_t max_steps = max_step_count);
+// round(length / size) for a size given by `key` (slabs, cells, grid intervals): size finite
+// and > 0, the count in [lo, hi].
+std::int64_t count_for(const Config& c, std::string_view key, double length, double size,
+                       std::int64_t lo, std::int64_t hi);
+
 // FNV-1a 64-bit hash as 16 hex digits (stable across runs and machines).
 std::string hash_hex(std::string_view text);
 

@@ -1,5 +1,4 @@
 add_library(granshear_hydro STATIC
-  johnson_jackson.cpp
   hydro_system.cpp
   time_integrators.cpp
   polynomial_fit.cpp

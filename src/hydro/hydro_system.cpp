@@ -11,11 +11,6 @@
 
 namespace gs::hydro {
 
-namespace {
-const double sqrt_pi_over_2 = std::sqrt(std::numbers::pi / 2.0);
-const double sqrt_2pi = std::sqrt(2.0 * std::numbers::pi);
-} // namespace
-
 const char* to_string(HydroModel m) {
     return m == HydroModel::full ? "full" : "simplified";
 }
@@ -88,10 +83,10 @@ bool HydroSystem::primitives(const double* s, std::string* reason) const {
             if (reason) *reason = fmt::format("a field is not finite at y = {}", grid_.y(j));
             return false;
         }
-        if (!(nu > 0.0 && nu < kinetic::close_packing_fraction)) {
+        if (!(nu > 0.0 && nu < params_.closures.g.singular_fraction())) {
             if (reason)
-                *reason = fmt::format("area fraction nu = {:.6g} left (0, nu_c) at y = {}", nu,
-                                      grid_.y(j));
+                *reason = fmt::format("area fraction nu = {:.6g} left (0, {}) at y = {}", nu,
+                                      params_.closures.g.singular_fraction(), grid_.y(j));
             return false;
         }
         if (!(theta > 0.0)) {
@@ -119,8 +114,8 @@ void HydroSystem::evaluate_fluxes() const {
     const bool inelastic_gradients = full || params_.simplified_keeps_inelastic_gradients;
     for (int j = 0; j <= N; ++j) {
         const double nu = w.nu[j], theta = w.theta[j], st = std::sqrt(theta);
-        const auto c = kinetic::jenkins_richman(nu, e);
-        const double g = kinetic::radial_distribution(nu, e);
+        const auto& cl = params_.closures;
+        const auto c = kinetic::jenkins_richman(nu, e, cl);
         // du_y/dy on the node from its two faces (mirror faces at the walls).
         const double vl = j > 0 ? w.u_y_face[j - 1] : -w.u_y_face[0];
         const double vr = j < N ? w.u_y_face[j] : -w.u_y_face[N - 1];
@@ -130,14 +125,14 @@ void HydroSystem::evaluate_fluxes() const {
         w.kappa_t[j] = c.kappa * st;
         w.lambda_t[j] = inelastic_gradients ? c.lambda * theta * st : 0.0;
         // P_yy = p theta - (xi + eta) theta^1/2 du_y/dy (P_ij as printed, full D;
-        // PAPER-NOTES 3); the simplified model drops the bulk viscosity xi.
+        // docs/paper-readings.md K4); the simplified model drops the bulk viscosity xi.
         const double bulk = full ? c.xi * st : 0.0;
         w.p_yy[j] = c.p * theta - (bulk + w.eta_t[j]) * div;
-        // chi* (Section III); the simplified model keeps only 4 theta (its div-u part is a
-        // gradient coupled to 1 - e^2), see docs/hydro.md.
-        const double chi_coef = (1.0 - e * e) / (4.0 * sqrt_2pi) * nu * nu * g;
-        const double div_part = inelastic_gradients ? 3.0 * sqrt_pi_over_2 * st * div : 0.0;
-        w.chi[j] = chi_coef * st * (4.0 * theta - div_part);
+        // chi* (Section III) with the closure's form (kinetic/collisional_dissipation.hpp);
+        // the simplified model keeps only its 4 theta part (the div-u part is a gradient
+        // coupled to 1 - e^2), see docs/hydro.md.
+        w.chi[j] =
+            kinetic::collisional_dissipation(nu, theta, inelastic_gradients ? div : 0.0, e, cl);
     }
     for (int f = 0; f < N; ++f) {
         const int l = f, r = f + 1;
@@ -150,8 +145,10 @@ void HydroSystem::evaluate_fluxes() const {
                  0.5 * (w.lambda_t[l] + w.lambda_t[r]) * (w.nu[r] - w.nu[l]) / h;
     }
     const double uw = params_.wall_velocity;
-    w.bottom = johnson_jackson_exchange(params_.wall, -uw, w.nu[0], w.u_x[0], w.theta[0], e);
-    w.top = johnson_jackson_exchange(params_.wall, uw, w.nu[N], w.u_x[N], w.theta[N], e);
+    w.bottom = kinetic::johnson_jackson_exchange(params_.wall, -uw, w.nu[0], w.u_x[0], w.theta[0],
+                                                 e, params_.closures);
+    w.top = kinetic::johnson_jackson_exchange(params_.wall, uw, w.nu[N], w.u_x[N], w.theta[N], e,
+                                              params_.closures);
 }
 
 bool HydroSystem::valid(const double* state, std::string* reason) const {

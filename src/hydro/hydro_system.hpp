@@ -6,9 +6,11 @@
 // Grid: nodes y_j = -Delta/2 + j h, j = 0..N (both walls are nodes); nu, u_x, theta live on the
 // nodes, each node owning the control volume [y_j - h/2, y_j + h/2] cut at the walls (half
 // volumes there, weight 1/2); u_y lives on the faces y_{j+1/2} (u_y = 0 at the walls), which
-// removes the odd-even staircase of a collocated central scheme (PAPER-NOTES 4).  All fluxes
-// are second-order central differences across a face.  The walls enter as fluxes: no mass,
-// the Johnson-Jackson shear force (8.4) and energy (8.6), (8.7).
+// removes the odd-even staircase of a collocated central scheme (docs/paper-readings.md H5).
+// All fluxes are second-order central differences across a face.  The walls enter as fluxes:
+// no mass, the Johnson-Jackson shear force (8.4) and energy (8.6), (8.7) of the kinetic
+// library's closure (kinetic/wall_conditions.hpp).  The closures (g, form of chi) are those
+// of ModelParameters, used by every coefficient, the dissipation and the walls alike.
 //
 // Two models share the grid:
 //  * full (hydro1-hydro3): conservative variables nu, m_x = nu u_x, E = nu (u_x^2 + u_y^2 +
@@ -20,7 +22,9 @@
 // The state vector is interleaved node by node, [nu_j, a_j, b_j, u_y(j+1/2)], so that the
 // Jacobian is banded (bandwidth() below), followed by four running integrals used for the
 // energy budget (integrated by the same time stepper, so the budget closes to round-off).
-#include "hydro/johnson_jackson.hpp"
+#include "core/paper_values.hpp"
+#include "kinetic/closures.hpp"
+#include "kinetic/wall_conditions.hpp"
 
 #include <cstddef>
 #include <string>
@@ -41,9 +45,14 @@ struct HydroGrid {
     double weight(int j) const { return (j == 0 || j == intervals) ? 0.5 : 1.0; }
 };
 
+using kinetic::JohnsonJacksonWall;
+using kinetic::WallExchange;
+
+// Defaults: the paper's (data/paper_values.json).
 struct ModelParameters {
-    double restitution = 0.798; // e of the hydrodynamic equations (Yoon-Jenkins)
-    JohnsonJacksonWall wall;
+    double restitution = paper::restitution; // e of the hydrodynamic equations (Yoon-Jenkins)
+    kinetic::Closures closures;              // g(nu) and the form of chi
+    JohnsonJacksonWall wall{paper::roughness, paper::hardness};
     double wall_velocity = 1.0; // top wall moves at +wall_velocity, bottom at -wall_velocity
     // Simplified model only: keep the lambda (grad nu) heat flux and the div-u part of chi,
     // which the paper's reduction drops ("no coupling of gradients to 1 - e^2 terms").
@@ -101,7 +110,8 @@ class HydroSystem {
     DiagnosticProfile diagnostics(const double* state) const;
 
     // Semi-discrete right-hand side d(state)/dt.  Returns false, and the reason, when the state
-    // lies outside the model's domain (non-finite, nu <= 0, nu >= nu_c, theta <= 0).
+    // lies outside the model's domain (non-finite, nu <= 0, nu >= the closure's singular
+    // fraction, theta <= 0).
     bool rhs(const double* state, double* rate, std::string* reason = nullptr) const;
     bool valid(const double* state, std::string* reason = nullptr) const;
 

@@ -1,2 +1,3 @@
-add_library(granshear_kinetic STATIC radial_distribution.cpp jenkins_richman.cpp yoon_jenkins.cpp)
+add_library(granshear_kinetic STATIC radial_distribution.cpp collisional_dissipation.cpp
+                                     jenkins_richman.cpp wall_conditions.cpp yoon_jenkins.cpp)
 target_link_libraries(granshear_kinetic PUBLIC granshear_core)

@@ -31,10 +31,10 @@ double lambda_prefactor(double e) {
 }
 } // namespace
 
-TransportCoefficients jenkins_richman(double nu, double e) {
-    check_kinetic_domain(nu, e, "jenkins_richman");
-    const double g = radial_distribution(nu, e);
-    const double dg = radial_distribution_derivative(nu, e);
+TransportCoefficients jenkins_richman(double nu, double e, const Closures& cl) {
+    cl.g.check_domain(nu, e, "jenkins_richman");
+    const double g = cl.g.value(nu, e);
+    const double dg = cl.g.derivative(nu, e);
     const double s = nu * nu * g;       // nu^2 g
     const double l = 2.0 * g + nu * dg; // (1/nu) d(nu^2 g)/dnu, finite at nu -> 0
     const auto ev = shear_viscosity_terms(e);
@@ -48,11 +48,11 @@ TransportCoefficients jenkins_richman(double nu, double e) {
     return c;
 }
 
-TransportCoefficients jenkins_richman_derivative(double nu, double e) {
-    check_kinetic_domain(nu, e, "jenkins_richman_derivative");
-    const double g = radial_distribution(nu, e);
-    const double dg = radial_distribution_derivative(nu, e);
-    const double d2g = radial_distribution_second_derivative(nu, e);
+TransportCoefficients jenkins_richman_derivative(double nu, double e, const Closures& cl) {
+    cl.g.check_domain(nu, e, "jenkins_richman_derivative");
+    const double g = cl.g.value(nu, e);
+    const double dg = cl.g.derivative(nu, e);
+    const double d2g = cl.g.second_derivative(nu, e);
     const double ds = 2.0 * nu * g + nu * nu * dg; // d(nu^2 g)/dnu
     const double l = 2.0 * g + nu * dg;
     const double dl = 3.0 * dg + nu * d2g;
@@ -70,16 +70,21 @@ TransportCoefficients jenkins_richman_derivative(double nu, double e) {
     return c;
 }
 
-double collisional_dissipation_coefficient(double nu, double e) {
-    check_kinetic_domain(nu, e, "collisional_dissipation_coefficient");
-    return (1.0 - e * e) / (4.0 * sqrt_2pi) * nu * nu * radial_distribution(nu, e);
+double collisional_dissipation_coefficient(double nu, double e, const Closures& cl) {
+    cl.g.check_domain(nu, e, "collisional_dissipation_coefficient");
+    return cl.chi.prefactor() * (1.0 - e * e) * nu * nu * cl.g.value(nu, e);
 }
 
-// chi* of Section III as printed.
-double collisional_dissipation(double nu, double theta, double div_u, double e) {
+// chi* of Section III with the closure's prefactor (docs/kinetic.md).
+double collisional_dissipation(double nu, double theta, double div_u, double e,
+                               const Closures& cl) {
     const double st = std::sqrt(theta);
-    return collisional_dissipation_coefficient(nu, e) * st *
+    return collisional_dissipation_coefficient(nu, e, cl) * st *
            (4.0 * theta - 3.0 * sqrt_pi_over_2 * st * div_u);
+}
+
+double uniform_dissipation_coefficient(double nu, double e, const Closures& cl) {
+    return 4.0 * collisional_dissipation_coefficient(nu, e, cl);
 }
 
 } // namespace gs::kinetic

@@ -2,8 +2,10 @@
 // Jenkins-Richman transport coefficients of a 2D dense granular gas in the paper's
 // dimensionless form (Section III, table "Subfunction"), and the collisional energy loss chi*.
 // Units: lengths sigma, velocities U/2, temperature theta = T / (U^2/8), stresses rho_p U^2/4.
-// All functions take the area fraction nu in (0, nu_c) and the hydrodynamic restitution e in
-// [0, 1] and throw std::domain_error outside.  See docs/kinetic.md.
+// Every function takes the area fraction nu, the hydrodynamic restitution e in [0, 1] and the
+// closures (kinetic/closures.hpp: which g(nu), which form of chi); nu must lie in
+// (0, closures.g.singular_fraction()), otherwise std::domain_error.  See docs/kinetic.md.
+#include "kinetic/closures.hpp"
 
 namespace gs::kinetic {
 
@@ -16,16 +18,20 @@ struct TransportCoefficients {
     double p, xi, eta, kappa, lambda;
 };
 
-// Table "Subfunction" as printed (PAPER-NOTES 3: at e = 1, kappa reduces to
-// kappa_0 [1/g + 3 nu + (9/4 + 8/pi) nu^2 g], kept as printed).
-TransportCoefficients jenkins_richman(double nu, double e);
+// Table "Subfunction" as printed with the closure's g (docs/paper-readings.md K3: at e = 1,
+// kappa reduces to kappa_0 [1/g + 3 nu + (9/4 + 8/pi) nu^2 g], kept as printed).
+TransportCoefficients jenkins_richman(double nu, double e, const Closures& c);
 // d/dnu of each coefficient, analytic (uses g, g', g'').
-TransportCoefficients jenkins_richman_derivative(double nu, double e);
+TransportCoefficients jenkins_richman_derivative(double nu, double e, const Closures& c);
 
-// The prefactor of chi*: (1 - e^2) / (4 sqrt(2 pi)) nu^2 g(nu).
-double collisional_dissipation_coefficient(double nu, double e);
-// chi* = coefficient * theta^(1/2) [4 theta - 3 sqrt(pi/2) theta^(1/2) div u]  (Section III,
-// chi* as printed).  theta >= 0.
-double collisional_dissipation(double nu, double theta, double div_u, double e);
+// The prefactor of chi*: c (1 - e^2) nu^2 g(nu), c = closures.chi.prefactor()
+// (kinetic/collisional_dissipation.hpp).
+double collisional_dissipation_coefficient(double nu, double e, const Closures& c);
+// chi* = coefficient * theta^(1/2) [4 theta - 3 sqrt(pi/2) theta^(1/2) div u]  (Section III
+// with the closure's prefactor).  theta >= 0.
+double collisional_dissipation(double nu, double theta, double div_u, double e, const Closures& c);
+// chi* / theta^(3/2) without compression: 4 c (1 - e^2) nu^2 g.  Jenkins-Richman:
+// 2 (1 - e) xi; printed: (1 - e) xi.
+double uniform_dissipation_coefficient(double nu, double e, const Closures& c);
 
 } // namespace gs::kinetic

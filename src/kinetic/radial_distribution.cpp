@@ -1,5 +1,7 @@
 #include "kinetic/radial_distribution.hpp"
 
+#include "core/error.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -111,6 +113,119 @@ double radial_distribution_second_derivative(double nu, double e) {
                2.0 * b.dw * radial_distribution_dense_derivative(nu, e) +
                b.d2w * radial_distribution_dense(nu, e);
     return d2g;
+}
+
+// Henderson: the g_c of eq. (CS-f) on its own.
+double radial_distribution_henderson(double nu) {
+    return radial_distribution_dilute(nu);
+}
+double radial_distribution_henderson_derivative(double nu) {
+    return radial_distribution_dilute_derivative(nu);
+}
+double radial_distribution_henderson_second_derivative(double nu) {
+    return radial_distribution_dilute_second_derivative(nu);
+}
+
+// Torquato (1995), disks: g_H below nu_f; g_H(nu_f) (nu_c - nu_f)/(nu_c - nu) from nu_f to nu_c.
+namespace {
+constexpr double tq_f = torquato_freezing_fraction, tq_c = torquato_close_packing_fraction;
+// The dense branch is A / (nu_c - nu) with A = g_H(nu_f) (nu_c - nu_f): continuous at nu_f.
+double torquato_amplitude() {
+    return radial_distribution_dilute(tq_f) * (tq_c - tq_f);
+}
+} // namespace
+double radial_distribution_torquato(double nu) {
+    if (nu <= tq_f) return radial_distribution_dilute(nu);
+    return torquato_amplitude() / (tq_c - nu); // tq_c - nu exact near tq_c (Sterbenz)
+}
+double radial_distribution_torquato_derivative(double nu) {
+    if (nu <= tq_f) return radial_distribution_dilute_derivative(nu);
+    const double d = tq_c - nu;
+    return torquato_amplitude() / (d * d);
+}
+double radial_distribution_torquato_second_derivative(double nu) {
+    if (nu <= tq_f) return radial_distribution_dilute_second_derivative(nu);
+    const double d = tq_c - nu;
+    return 2.0 * torquato_amplitude() / (d * d * d);
+}
+
+double RadialDistribution::singular_fraction() const {
+    switch (model) {
+    case RadialDistributionModel::henderson:
+        return 1.0;
+    case RadialDistributionModel::torquato:
+        return torquato_close_packing_fraction;
+    default:
+        return close_packing_fraction;
+    }
+}
+
+void RadialDistribution::check_domain(double nu, double e, const char* who) const {
+    const double limit = singular_fraction();
+    if (!(nu > 0.0 && nu < limit))
+        throw std::domain_error(
+            fmt::format("{}: area fraction nu = {} is outside the range (0, {}) of the kinetic "
+                        "model with the {} radial distribution",
+                        who, nu, limit, to_string(model)));
+    if (!(e >= 0.0 && e <= 1.0))
+        throw std::domain_error(fmt::format("{}: restitution e = {} is outside [0, 1]", who, e));
+}
+
+double RadialDistribution::value(double nu, double e) const {
+    switch (model) {
+    case RadialDistributionModel::henderson:
+        check_domain(nu, e, "radial_distribution (henderson)");
+        return radial_distribution_henderson(nu);
+    case RadialDistributionModel::torquato:
+        check_domain(nu, e, "radial_distribution (torquato)");
+        return radial_distribution_torquato(nu);
+    default:
+        return radial_distribution(nu, e);
+    }
+}
+double RadialDistribution::derivative(double nu, double e) const {
+    switch (model) {
+    case RadialDistributionModel::henderson:
+        check_domain(nu, e, "radial_distribution_derivative (henderson)");
+        return radial_distribution_henderson_derivative(nu);
+    case RadialDistributionModel::torquato:
+        check_domain(nu, e, "radial_distribution_derivative (torquato)");
+        return radial_distribution_torquato_derivative(nu);
+    default:
+        return radial_distribution_derivative(nu, e);
+    }
+}
+double RadialDistribution::second_derivative(double nu, double e) const {
+    switch (model) {
+    case RadialDistributionModel::henderson:
+        check_domain(nu, e, "radial_distribution_second_derivative (henderson)");
+        return radial_distribution_henderson_second_derivative(nu);
+    case RadialDistributionModel::torquato:
+        check_domain(nu, e, "radial_distribution_second_derivative (torquato)");
+        return radial_distribution_torquato_second_derivative(nu);
+    default:
+        return radial_distribution_second_derivative(nu, e);
+    }
+}
+
+const char* to_string(RadialDistributionModel m) {
+    switch (m) {
+    case RadialDistributionModel::henderson:
+        return "henderson";
+    case RadialDistributionModel::torquato:
+        return "torquato";
+    default:
+        return "volfson";
+    }
+}
+
+RadialDistributionModel parse_radial_distribution(const std::string& name) {
+    for (auto m : {RadialDistributionModel::volfson, RadialDistributionModel::henderson,
+                   RadialDistributionModel::torquato})
+        if (name == to_string(m)) return m;
+    throw InputError(fmt::format("radial distribution '{}': expected \"volfson\" (the paper's "
+                                 "eq. CS-f), \"henderson\" or \"torquato\"",
+                                 name));
 }
 
 } // namespace gs::kinetic

@@ -1,10 +1,18 @@
 #pragma once
-// Radial distribution function at contact, g(nu), of Volfson et al. as used by the paper:
-// eq. (CS-f), a logistic blend of the Carnahan-Starling-like g_c (dilute/moderate) and the
-// free-volume g_f (dense, diverges at nu_c).  PAPER-NOTES 3.  Derivation notes: docs/kinetic.md.
+// Radial distribution function at contact, g(nu): a closure family (as OpenFOAM's radialModel).
+//  * volfson (the paper's, default): Volfson et al.'s eq. (CS-f), a logistic blend of the
+//    Henderson g_c (dilute/moderate) and the free-volume g_f (dense, diverges at nu_c = 0.82);
+//    docs/paper-readings.md, reading K1.
+//  * henderson: g_c alone, (1 - 7 nu/16)/(1 - nu)^2 (diverges only at nu = 1).
+//  * torquato: Torquato (1995, Phys. Rev. E 51, 3170) for disks: Henderson below the freezing
+//    fraction nu_f = 0.69, g_H(nu_f) (nu_c - nu_f)/(nu_c - nu) above, up to random close
+//    packing nu_c = 0.82 (continuous at nu_f).
+// Derivation notes and tests: docs/kinetic.md.
 //
-// Every function takes the area fraction nu and the (hydrodynamic) restitution e; nu must lie
-// in (0, nu_c) and e in [0, 1], otherwise std::domain_error is thrown (never a NaN).
+// Every function takes the area fraction nu and the (hydrodynamic) restitution e (only the
+// volfson g_f depends on e); nu must lie in (0, singular fraction) and e in [0, 1], otherwise
+// std::domain_error is thrown (never a NaN).
+#include <string>
 
 namespace gs::kinetic {
 
@@ -37,5 +45,41 @@ double radial_distribution_derivative(double nu, double e);
 // d^2 g / dnu^2, analytic (needed for d lambda / d nu).  Note: the g_f tail makes it grow as
 // w(nu) nu^(-5/2) for nu -> 0 (it exceeds g_c'' below nu ~ 1e-11); this is the model's.
 double radial_distribution_second_derivative(double nu, double e);
+
+// Torquato's form (docs/kinetic.md): freezing and random-close-packing fractions for disks.
+inline constexpr double torquato_freezing_fraction = 0.69;      // nu_f
+inline constexpr double torquato_close_packing_fraction = 0.82; // nu_c
+
+// Henderson's g_H = g_c above (the same function; named for the closure family).
+double radial_distribution_henderson(double nu);
+double radial_distribution_henderson_derivative(double nu);
+double radial_distribution_henderson_second_derivative(double nu);
+
+// Torquato's g_T(nu) and its nu-derivatives (the first jumps at nu_f: a kink).
+double radial_distribution_torquato(double nu);
+double radial_distribution_torquato_derivative(double nu);
+double radial_distribution_torquato_second_derivative(double nu);
+
+enum class RadialDistributionModel { volfson, henderson, torquato };
+
+// The closure: which g(nu) the kinetic coefficients, the dissipation and the wall conditions
+// use.  A small value type passed to every coefficient function (kinetic/closures.hpp).
+struct RadialDistribution {
+    RadialDistributionModel model = RadialDistributionModel::volfson;
+
+    double value(double nu, double e) const;             // g
+    double derivative(double nu, double e) const;        // dg/dnu
+    double second_derivative(double nu, double e) const; // d^2 g/dnu^2
+    // The area fraction where g diverges: the model's domain is (0, singular_fraction()).
+    // 0.82 (volfson, torquato) or 1 (henderson).
+    double singular_fraction() const;
+    // Throws std::domain_error unless 0 < nu < singular_fraction() and 0 <= e <= 1.
+    void check_domain(double nu, double e, const char* who) const;
+};
+
+// "volfson", "henderson", "torquato".
+const char* to_string(RadialDistributionModel m);
+// Throws gs::InputError naming the accepted values.
+RadialDistributionModel parse_radial_distribution(const std::string& name);
 
 } // namespace gs::kinetic

@@ -14,7 +14,7 @@ namespace gs::steady {
 
 ProfileSample sample_profile(const SteadyProfile& pr, const std::vector<double>& ys) {
     ProfileSample s;
-    const SteadyEquation eq{pr.summary.restitution, pr.summary.epsilon};
+    const SteadyEquation eq(pr.summary.restitution, pr.summary.epsilon, pr.summary.closures);
     const std::size_t n = pr.y.size();
     const double y0 = pr.y.front(), dy = (pr.y.back() - pr.y.front()) / double(n - 1);
     for (double y : ys) {

@@ -210,11 +210,8 @@ bool close(double a, double b, double scale, double rtol) {
     return std::abs(a - b) <= rtol * (std::abs(b) + scale);
 }
 // Likewise G = heating - dissipation carries a floor ~1e-16 (heating + dissipation) / |G|.
-double panel_tolerance(double nu_max, double cancellation) {
-    return std::max(
-        {1e-12,
-         1e-15 * kinetic::close_packing_fraction / (kinetic::close_packing_fraction - nu_max),
-         1e-14 * cancellation});
+double panel_tolerance(double nu_max, double nu_c, double cancellation) {
+    return std::max({1e-12, 1e-15 * nu_c / (nu_c - nu_max), 1e-14 * cancellation});
 }
 
 } // namespace
@@ -244,11 +241,10 @@ HalfChannel integrate_half_channel_quadrature(const SteadyEquation& eq, double n
     out.centre_maximum = sign > 0;
     // Stop at nu = 0 (never reached in practice) or at nu_c - jam_margin (a dense wall layer
     // that jams before the wall; the shooting method uses the same margin).
-    const double t_scale =
-        sign > 0 ? std::sqrt(nu0) : std::sqrt(kinetic::close_packing_fraction - nu0);
+    const double nu_c = eq.max_fraction(); // where g diverges (the closure's)
+    const double t_scale = sign > 0 ? std::sqrt(nu0) : std::sqrt(nu_c - nu0);
     const double t_limit =
-        sign > 0 ? t_scale * (1 - 1e-10)
-                 : std::sqrt(std::max(kinetic::close_packing_fraction - jam_margin - nu0, 0.0));
+        sign > 0 ? t_scale * (1 - 1e-10) : std::sqrt(std::max(nu_c - jam_margin - nu0, 0.0));
     QuadratureIntegrator integ(eq, nu0, sign);
 
     std::vector<Panel> panels;
@@ -259,7 +255,7 @@ HalfChannel integrate_half_channel_quadrature(const SteadyEquation& eq, double n
             out.failure = sign > 0 ? "the profile reaches nu = 0 before the wall"
                                    : fmt::format("the profile reaches close packing nu_c = {} "
                                                  "before the wall (nu(0) = {:.10g})",
-                                                 kinetic::close_packing_fraction, nu0);
+                                                 nu_c, nu0);
             return out;
         }
         const double b = std::min(a + h, t_limit);
@@ -278,7 +274,7 @@ HalfChannel integrate_half_channel_quadrature(const SteadyEquation& eq, double n
             return out;
         }
         const Totals& e = right.end;
-        const double rtol = panel_tolerance(std::max(integ.fraction(a), integ.fraction(b)),
+        const double rtol = panel_tolerance(std::max(integ.fraction(a), integ.fraction(b)), nu_c,
                                             std::max(whole.cancellation, right.cancellation));
         const bool ok = close(whole.end.Q, e.Q, 1e-300, rtol) &&
                         close(whole.end.y, e.y, 1e-3, rtol) &&

@@ -1,5 +1,5 @@
 // Independent method: the steady equation as a first-order system in y,
-//   nu' = w / F(nu),  w' = G(nu),  m' = nu,  J' = alpha^(1/2)/eta,  X' = (1-e) xi/alpha^(3/2),
+//   nu' = w / F(nu),  w' = G(nu),  m' = nu,  J' = alpha^(1/2)/eta,  X' = chi*/p^(3/2),
 // from (nu0, 0, 0, 0, 0) at y = 0, integrated with CVODE (Adams-Moulton, rtol 1e-12).
 // w = F dnu/dy is the variable H' of the paper's first integral.
 #include "steady/half_channel.hpp"
@@ -25,8 +25,9 @@ struct ShootingData {
 };
 
 // Root: nu reaches nu_c - jam_margin (a dense wall layer jams before the wall).
-int jam_root(sunrealtype, N_Vector state, sunrealtype* g, void*) {
-    g[0] = kinetic::close_packing_fraction - jam_margin - N_VGetArrayPointer(state)[0];
+int jam_root(sunrealtype, N_Vector state, sunrealtype* g, void* user) {
+    const auto* d = static_cast<ShootingData*>(user);
+    g[0] = d->eq->max_fraction() - jam_margin - N_VGetArrayPointer(state)[0];
     return 0;
 }
 
@@ -38,7 +39,7 @@ int steady_rhs(sunrealtype, N_Vector state, N_Vector rate, void* user) {
     const double* s = N_VGetArrayPointer(state);
     double* r = N_VGetArrayPointer(rate);
     const double nu = s[0];
-    if (!(nu > 0 && nu < kinetic::close_packing_fraction)) return 1; // recoverable: retry
+    if (!(nu > 0 && nu < d->eq->max_fraction())) return 1; // recoverable: retry
     const double F = d->eq->diffusivity(nu);
     const double heating = d->eq->heating_per_epsilon(nu);
     const double dissipation = d->eq->dissipation(nu);
@@ -121,14 +122,14 @@ HalfChannel integrate_half_channel_shooting(const SteadyEquation& eq, double nu0
         if (flag == CV_ROOT_RETURN) {
             out.failure = fmt::format("the profile reaches close packing nu_c = {} before the "
                                       "wall (at y = {:.6g}, nu(0) = {:.10g})",
-                                      kinetic::close_packing_fraction, t, nu0);
+                                      eq.max_fraction(), t, nu0);
             return false;
         }
         if (flag < 0 && !out.centre_maximum &&
-            v[0] > kinetic::close_packing_fraction - 1e-4) { // failed while jamming
+            v[0] > eq.max_fraction() - 1e-4) { // failed while jamming
             out.failure = fmt::format("the profile reaches close packing nu_c = {} before the "
                                       "wall (at y = {:.6g}, nu(0) = {:.10g})",
-                                      kinetic::close_packing_fraction, t, nu0);
+                                      eq.max_fraction(), t, nu0);
             return false;
         }
         if (flag < 0) {

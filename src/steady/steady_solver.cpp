@@ -42,9 +42,14 @@ ClusterShape parse_cluster_shape(const std::string& s) {
 
 namespace {
 
-constexpr double nu_c = kinetic::close_packing_fraction;
-
 void validate(const SteadyParameters& p) {
+    check_parameters(p);
+}
+
+} // namespace
+
+void check_parameters(const SteadyParameters& p) {
+    const double nu_c = p.closures.g.singular_fraction();
     if (!(p.mean_fraction > 0 && p.mean_fraction < nu_c))
         throw InputError(fmt::format("steady: mean area fraction nu_bar = {} must lie in (0, {})",
                                      p.mean_fraction, nu_c));
@@ -63,17 +68,20 @@ void validate(const SteadyParameters& p) {
         throw InputError(fmt::format("steady: grid points = {} (at least 11)", p.grid_points));
 }
 
+namespace {
+
 HalfChannel integrate(SteadyMethod m, const SteadyEquation& eq, double nu0, double half,
                       const std::vector<double>& y_out) {
     return m == SteadyMethod::quadrature ? integrate_half_channel_quadrature(eq, nu0, half, y_out)
                                          : integrate_half_channel_shooting(eq, nu0, half, y_out);
 }
 
-// nu(0) = nu_c / (1 + exp(-x)): logarithmic resolution near 0 and near nu_c.
-double centre_from_x(double x) {
+// nu(0) = nu_c / (1 + exp(-x)): logarithmic resolution near 0 and near nu_c, the closure's
+// singular fraction.
+double centre_from_x(double x, double nu_c) {
     return nu_c / (1 + std::exp(-x));
 }
-double x_from_centre(double nu) {
+double x_from_centre(double nu, double nu_c) {
     return std::log(nu / (nu_c - nu));
 }
 
@@ -92,7 +100,7 @@ class MassFunction {
         ++evaluations;
         MassPoint m;
         m.x = x;
-        const double nu0 = centre_from_x(x);
+        const double nu0 = centre_from_x(x, eq_.max_fraction());
         HalfChannel h;
         try {
             h = integrate(p_.method, eq_, nu0, 0.5 * p_.channel_width, {});
@@ -114,6 +122,7 @@ class MassFunction {
         return true;
     }
     int evaluations = 0;
+    double nu_c() const { return eq_.max_fraction(); }
 
   private:
     const SteadyEquation& eq_;
@@ -132,9 +141,9 @@ double refine_root(MassFunction& mass, MassPoint a, MassPoint b, double nu_bar) 
         if (!(x > std::min(a.x, b.x) && x < std::max(a.x, b.x))) x = 0.5 * (a.x + b.x);
         const MassPoint m = mass(x);
         if (!m.valid())
-            throw std::runtime_error(
-                fmt::format("steady: no solution between nu(0) = {:.10g} and {:.10g}: {}",
-                            centre_from_x(a.x), centre_from_x(b.x), m.failure));
+            throw std::runtime_error(fmt::format(
+                "steady: no solution between nu(0) = {:.10g} and {:.10g}: {}",
+                centre_from_x(a.x, mass.nu_c()), centre_from_x(b.x, mass.nu_c()), m.failure));
         if (std::abs(m.f) <= 1e-14 * nu_bar) return x;
         if ((m.f > 0) == (a.f > 0)) {
             a = m;
@@ -158,7 +167,8 @@ int shape_rank(const MassPoint& a, const MassPoint& b) {
 
 CentreSolution solve_centre_fraction(double epsilon, const SteadyParameters& params) {
     validate(params);
-    const SteadyEquation eq{params.restitution, epsilon};
+    const SteadyEquation eq(params.restitution, epsilon, params.closures);
+    const double nu_c = eq.max_fraction();
     MassFunction mass(eq, params);
     const double nu_bar = params.mean_fraction;
     auto finish = [&](double x) {
@@ -172,7 +182,7 @@ CentreSolution solve_centre_fraction(double epsilon, const SteadyParameters& par
                 at.failure.empty() ? "the profile reaches close packing at the walls before "
                                      "it holds the mass"
                                    : at.failure));
-        const double nu0 = centre_from_x(x);
+        const double nu0 = centre_from_x(x, nu_c);
         return CentreSolution{nu0, eq.source(nu0) <= 0, mass.evaluations};
     };
     auto usable = [&](const MassPoint& m) { return m.valid() && mass.shape_ok(m); };
@@ -181,7 +191,7 @@ CentreSolution solve_centre_fraction(double epsilon, const SteadyParameters& par
     };
     // Warm start: search outwards from the guess.
     if (params.centre_fraction_guess > 0 && params.centre_fraction_guess < nu_c) {
-        const double xg = x_from_centre(params.centre_fraction_guess);
+        const double xg = x_from_centre(params.centre_fraction_guess, nu_c);
         const MassPoint g = mass(xg);
         if (usable(g)) {
             if (g.f == 0) return finish(xg);
@@ -235,7 +245,7 @@ SteadyProfile solve_steady(const SteadyParameters& params) {
     validate(params);
     const double p = params.pressure, tau = params.shear_stress, e = params.restitution;
     const double epsilon = (tau / p) * (tau / p);
-    const SteadyEquation eq{e, epsilon};
+    const SteadyEquation eq(e, epsilon, params.closures);
     const CentreSolution cs = solve_centre_fraction(epsilon, params);
     const double half = 0.5 * params.channel_width;
 
@@ -283,7 +293,7 @@ SteadyProfile solve_steady(const SteadyParameters& params) {
         const std::size_t k = index_of(abs_y[i]);
         const double sgn = out.y[i] < 0 ? -1.0 : 1.0;
         const double nu = h.nu[k];
-        const auto c = kinetic::jenkins_richman(nu, e);
+        const auto c = kinetic::jenkins_richman(nu, e, params.closures);
         out.nu[i] = nu;
         out.theta[i] = p / c.p;                                        // eq. (du/dy-theta)
         out.du_x_dy[i] = -2 * tau * std::sqrt(c.p) / (c.eta * sqrt_p); // eq. (du/dy-theta)
@@ -304,6 +314,7 @@ SteadyProfile solve_steady(const SteadyParameters& params) {
     s.pressure = p;
     s.shear_stress = tau;
     s.restitution = e;
+    s.closures = params.closures;
     s.mean_fraction = h.mean_fraction;
     s.method = params.method;
     s.shape = cs.centre_maximum ? ClusterShape::centre : ClusterShape::walls;
@@ -357,7 +368,7 @@ SteadyProfile solve_steady(const SteadyParameters& params) {
     s.residual_fd4 =
         std::max(gmax > 0 ? fd_flux / gmax : fd_flux, nupmax > 0 ? fd_nu / nupmax : fd_nu);
 
-    // Energy budget of a half channel (PAPER-NOTES 5b).
+    // Energy budget of a half channel (docs/paper-readings.md S2).
     EnergyBudget& en = s.energy;
     const double p32 = p * sqrt_p;
     en.heat_in_per_wall = -p32 * h.flux_wall;

@@ -5,6 +5,9 @@
 // dnu/dy(0) = 0 and (1/Delta) int nu dy = nu_bar, then theta = p / alpha(nu) and
 // u_x = -2 tau int_0^y alpha^(1/2) / (eta sqrt p) dy  (u_x(0) = 0).
 // A plain library call: parameters in, profile and summary out; no I/O.
+#include "core/paper_values.hpp"
+#include "kinetic/closures.hpp"
+
 #include <string>
 #include <vector>
 
@@ -25,12 +28,15 @@ std::string to_string(ClusterShape s);
 SteadyMethod parse_steady_method(const std::string& s);
 ClusterShape parse_cluster_shape(const std::string& s);
 
+// Defaults: the paper's values (data/paper_values.json), p and tau those fitted without
+// tangential forces.
 struct SteadyParameters {
-    double mean_fraction = 0.121;  // nu_bar
-    double channel_width = 180;    // Delta (walls at y = +-Delta/2)
-    double restitution = 0.798;    // e (hydrodynamic, Yoon-Jenkins)
-    double pressure = 0.1;         // p = P_yy, in rho_p U^2 / 4
-    double shear_stress = -0.0017; // tau = P_yx (negative: top wall moves at +U/2)
+    double mean_fraction = paper::mean_area_fraction; // nu_bar
+    double channel_width = paper::channel_width;      // Delta (walls at y = +-Delta/2)
+    double restitution = paper::restitution;          // e (hydrodynamic, Yoon-Jenkins)
+    kinetic::Closures closures;                       // g(nu), form of chi (kinetic/closures.hpp)
+    double pressure = paper::pressure_frictionless;   // p = P_yy, in rho_p U^2 / 4
+    double shear_stress = paper::shear_stress; // tau = P_yx (negative: top wall moves at +U/2)
     SteadyMethod method = SteadyMethod::quadrature;
     ClusterShape shape = ClusterShape::automatic;
     int grid_points = 1801; // output grid on [-Delta/2, Delta/2]
@@ -43,7 +49,7 @@ struct SteadyParameters {
 // rho_p U^3 / 8 (PAPER-NOTES 5b).  Wall speed 1 (U/2).
 struct EnergyBudget {
     double heat_in_per_wall = 0;  // -q_y(Delta/2) = -p^(3/2) F nu' at the wall
-    double dissipation = 0;       // int_0^{Delta/2} chi dy
+    double dissipation = 0;       // int_0^{Delta/2} chi dy (the closure's chi)
     double viscous_heating = 0;   // int_0^{Delta/2} -tau du_x/dy dy = -tau u_x(Delta/2)
     double wall_work = 0;         // |tau| * 1: the most a wall can supply
     double slip_heating = 0;      // -tau (1 - u_x(Delta/2)) = wall_work - viscous_heating
@@ -55,7 +61,8 @@ struct SteadySummary {
     double nu_center = 0, nu_wall = 0, theta_center = 0, theta_wall = 0, u_x_wall = 0;
     double cluster_width = 0; // total width where nu > nu_bar
     double epsilon = 0, pressure = 0, shear_stress = 0, restitution = 0;
-    double mean_fraction = 0; // (1/Delta) int nu dy of the solution (mass constraint)
+    kinetic::Closures closures; // those of the solve
+    double mean_fraction = 0;   // (1/Delta) int nu dy of the solution (mass constraint)
     SteadyMethod method = SteadyMethod::quadrature;
     ClusterShape shape = ClusterShape::centre; // the shape found (centre or walls)
     bool uniform = false;                      // G(nu_bar) = 0: the uniform state
@@ -77,6 +84,11 @@ struct SteadyProfile {
     std::vector<double> dnu_dy, heat_flux; // dnu/dy and q_y = p^(3/2) F dnu/dy
     SteadySummary summary;
 };
+
+// Throws gs::InputError naming the parameter when it is invalid (nu_bar outside the closure's
+// range, Delta <= 0, e outside [0, 1], p <= 0, tau not finite, fewer than 11 grid points).
+// solve_steady calls it; a command calls it before writing anything.
+void check_parameters(const SteadyParameters& params);
 
 // Solves for the given p and tau.  Throws gs::InputError for invalid parameters and
 // std::runtime_error when no solution of the requested shape exists (the message says why).

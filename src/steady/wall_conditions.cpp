@@ -1,13 +1,10 @@
 #include "steady/wall_conditions.hpp"
 
 #include "core/error.hpp"
-#include "kinetic/jenkins_richman.hpp"
-#include "kinetic/radial_distribution.hpp"
 #include "steady/half_channel.hpp"
 
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -15,14 +12,14 @@
 namespace gs::steady {
 namespace {
 
-constexpr double quarter_pi = std::numbers::pi / 4;
+using kinetic::JohnsonJacksonWall;
 
 // Everything the wall conditions need from the profile for a given epsilon.
 struct WallState {
     bool ok = false;
     std::string failure;
     double epsilon = 0, nu_center = 0, nu_wall = 0, flux_wall = 0, shear_integral = 0;
-    double A = 0, B = 0; // (pi/4) phi nu g alpha^(-1/2) and (pi/4) Phi nu g alpha^(-3/2)
+    double A = 0, B = 0; // c phi nu g alpha^(-1/2) and c Phi nu g alpha^(-3/2), c = pi/4
     double energy = 0;   // W + epsilon / A - B  (zero at a solution)
     double sqrt_p() const { return A / (std::sqrt(epsilon) * (1 + 2 * A * shear_integral)); }
 };
@@ -40,7 +37,7 @@ WallState wall_state(double epsilon, SteadyParameters params, const JohnsonJacks
         s.failure = err.what();
         return s;
     }
-    const SteadyEquation eq{params.restitution, epsilon};
+    const SteadyEquation eq(params.restitution, epsilon, params.closures);
     const double half = 0.5 * params.channel_width;
     const HalfChannel h = params.method == SteadyMethod::quadrature
                               ? integrate_half_channel_quadrature(eq, s.nu_center, half, {})
@@ -52,10 +49,12 @@ WallState wall_state(double epsilon, SteadyParameters params, const JohnsonJacks
     s.nu_wall = h.nu_wall;
     s.flux_wall = h.flux_wall;
     s.shear_integral = h.shear_integral;
-    const double g = kinetic::radial_distribution(h.nu_wall, params.restitution);
+    // The closure's coefficients with theta_w = p / alpha_w (docs/steady.md).
+    const auto wc =
+        kinetic::wall_coefficients(wall, h.nu_wall, params.restitution, params.closures);
     const double alpha = eq.alpha(h.nu_wall);
-    s.A = quarter_pi * wall.roughness * h.nu_wall * g / std::sqrt(alpha);
-    s.B = quarter_pi * wall.hardness * h.nu_wall * g / (alpha * std::sqrt(alpha));
+    s.A = wc.friction / std::sqrt(alpha);
+    s.B = wc.loss / (alpha * std::sqrt(alpha));
     // eq. (8.6) divided by p^(3/2), with (8.4) used for the slip (docs/steady.md)
     s.energy = h.flux_wall + epsilon / s.A - s.B;
     s.ok = true;
@@ -66,10 +65,11 @@ WallState wall_state(double epsilon, SteadyParameters params, const JohnsonJacks
 
 JohnsonJacksonSolution solve_steady_johnson_jackson(const SteadyParameters& params,
                                                     const JohnsonJacksonWall& wall) {
-    if (!(wall.roughness > 0) || !(wall.hardness >= 0))
-        throw InputError(fmt::format(
-            "Johnson-Jackson wall: roughness phi = {} must be > 0 and hardness Phi = {} >= 0",
-            wall.roughness, wall.hardness));
+    if (!(wall.roughness > 0) || !(wall.hardness >= 0) || !(wall.prefactor > 0) ||
+        !std::isfinite(wall.roughness + wall.hardness + wall.prefactor))
+        throw InputError(fmt::format("Johnson-Jackson wall: roughness phi = {} must be > 0, "
+                                     "hardness Phi = {} >= 0 and the prefactor c = {} > 0",
+                                     wall.roughness, wall.hardness, wall.prefactor));
     JohnsonJacksonSolution out;
     // Scan log epsilon; each point warm-starts the mass solve from the previous one.
     std::vector<WallState> scan;
@@ -156,16 +156,16 @@ JohnsonJacksonSolution solve_steady_johnson_jackson(const SteadyParameters& para
     solved.centre_fraction_guess = best.nu_center;
     out.profile = solve_steady(solved);
 
-    // Check both wall conditions on the final profile (top wall).
+    // Check both wall conditions on the final profile (top wall, moving at +1), evaluated by
+    // the closure itself.
     const auto& s = out.profile.summary;
-    const double g = kinetic::radial_distribution(s.nu_wall, params.restitution);
+    const auto x = kinetic::johnson_jackson_exchange(wall, 1.0, s.nu_wall, s.u_x_wall, s.theta_wall,
+                                                     params.restitution, params.closures);
     const double tau = s.shear_stress;
-    const double momentum_rhs =
-        quarter_pi * wall.roughness * s.nu_wall * g * std::sqrt(s.theta_wall) * (1 - s.u_x_wall);
-    out.momentum_residual = (-tau - momentum_rhs) / std::abs(tau);
+    // momentum (8.4): the gas's P_yx at the top wall equals minus the force the wall exerts
+    out.momentum_residual = (-tau - x.shear_force) / std::abs(tau);
     const double heat_in = s.energy.heat_in_per_wall;
-    const double wall_loss =
-        quarter_pi * wall.hardness * s.nu_wall * g * std::pow(s.theta_wall, 1.5);
+    const double wall_loss = x.dissipation;
     out.energy_residual = (heat_in - (-tau * (1 - s.u_x_wall) - wall_loss)) /
                           (std::abs(heat_in) + wall_loss + std::abs(tau));
     return out;

@@ -80,7 +80,7 @@ inline EquilibriumPressure measure_equilibrium_pressure(int n, double nu, double
     r.pressure = fields::to_paper_stress(0.5 * (pxx + pyy));
     r.kinetic = fields::to_paper_stress(0.5 * (kxx + kyy));
     r.pressure_xy = fields::to_paper_stress(pxy);
-    r.theory = kinetic::jenkins_richman(r.nu, 1.0).p * r.theta;
+    r.theory = kinetic::jenkins_richman(r.nu, 1.0, {}).p * r.theta;
     r.theory_kinetic = 0.5 * r.nu * r.theta;
     return r;
 }

@@ -21,9 +21,13 @@ inline FieldProfile analytic_start(const HydroParameters& p, double shear) {
     return analytic_initial_profile(p.grid, 0.121, 0.01, 1.0, shear * p.physics.wall_velocity);
 }
 
-// Long CVODE run to the steady state (t = 1e6 is ~50 thermal diffusion times of the channel).
-inline HydroResult steady_run(HydroModel model, double h, double shear, double t_end = 1e6) {
+// Long CVODE run to the steady state (t = 1e6 is ~50 thermal diffusion times of the channel;
+// the colder state of Jenkins-Richman's chi converges to round-off by t = 4e6).
+inline HydroResult
+steady_run(HydroModel model, double h, double shear, double t_end = 1e6,
+           kinetic::DissipationModel chi = kinetic::DissipationModel::jenkins_richman) {
     auto p = paper_parameters(model, IntegratorKind::cvode, h);
+    p.physics.closures.chi.model = chi;
     p.output_times = {t_end};
     p.report_interval = t_end / 20;
     return run_hydro(p, analytic_start(p, shear));

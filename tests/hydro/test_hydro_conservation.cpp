@@ -44,7 +44,9 @@ TEST(HydroConservation, FullModelConservesMassAndClosesTheEnergyBudget) {
             << "W " << b.wall_work << " Gamma " << b.wall_dissipation << " chi "
             << b.collisional_dissipation << " dI " << b.delta_internal << " dK " << b.delta_kinetic;
         // RK4 preserves the linear invariant exactly: round-off only.
-        if (kind == IntegratorKind::rk4) EXPECT_LT(std::abs(b.residual()), 1e-10 * b.wall_work);
+        if (kind == IntegratorKind::rk4) {
+            EXPECT_LT(std::abs(b.residual()), 1e-10 * b.wall_work);
+        }
     }
 }
 
@@ -117,7 +119,7 @@ WallMismatch wall_mismatch(const HydroResult& r, const HydroParameters& p) {
             return -s * (3.0 * f[j0] - 4.0 * f[j0 + s] + f[j0 + 2 * s]) / (2.0 * h);
         };
         const double nu = d.nu[j0], th = d.theta[j0], ux = d.u_x[j0];
-        const auto c = gs::kinetic::jenkins_richman(nu, e);
+        const auto c = gs::kinetic::jenkins_richman(nu, e, {});
         const double g = gs::kinetic::radial_distribution(nu, e);
         const double omega = nu * g * std::sqrt(th);
         const double uw = sgn * p.physics.wall_velocity;

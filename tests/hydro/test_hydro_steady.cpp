@@ -26,18 +26,20 @@ namespace {
 // independently of src/steady (not available when this test was written).
 struct SteadyTheory {
     double p, tau, e;
+    double chi_factor = 2; // 2: Jenkins-Richman's chi (default), 1: the printed one
+
     struct Rates {
         double dnu, dq;
     };
     bool rates(double nu, double q, Rates& r) const {
         if (!(nu > 1e-6 && nu < 0.815)) return false;
-        const auto c = gs::kinetic::jenkins_richman(nu, e);
-        const auto dc = gs::kinetic::jenkins_richman_derivative(nu, e);
+        const auto c = gs::kinetic::jenkins_richman(nu, e, {});
+        const auto dc = gs::kinetic::jenkins_richman_derivative(nu, e, {});
         const double g = gs::kinetic::radial_distribution(nu, e);
         const double theta = p / c.p, st = std::sqrt(theta);
         const double b = theta * st * (c.lambda - c.kappa * dc.p / c.p);
-        const double chi =
-            (1.0 - e * e) / std::sqrt(2.0 * std::numbers::pi) * nu * nu * g * theta * st;
+        const double chi = chi_factor * (1.0 - e * e) / std::sqrt(2.0 * std::numbers::pi) * nu *
+                           nu * g * theta * st;
         r.dnu = q / b;
         r.dq = -2.0 * tau * tau / (c.eta * st) + chi;
         return true;
@@ -99,29 +101,44 @@ double max_difference(const std::vector<double>& a, const std::vector<double>& b
 // The main consistency check between the two solvers: the steady state of the full hydro
 // model is the Section V profile for the p and tau the hydro solution itself has.
 TEST(HydroSteady, FullModelMatchesSteadyStateTheoryForItsOwnStresses) {
-    const auto r = steady_run(HydroModel::full, 1.0, 1.0);
-    const auto& s = r.summary;
-    ASSERT_TRUE(s.steady) << s.residual_norm;
-    // steady: uniform stresses (to round-off of the discrete fluxes)
-    EXPECT_LT(s.p_yy_spread, 1e-8 * s.p_yy_mean);
-    EXPECT_LT(s.p_xy_spread, 1e-8 * std::abs(s.p_xy_mean));
-    const auto& d = r.profiles.back().profile;
-    const int n = static_cast<int>(d.y.size()) - 1; // 180 intervals, centre node n/2
-    SteadyTheory th{s.p_yy_mean, s.p_xy_mean, 0.798};
-    const std::vector<double> upper(d.nu.begin() + n / 2, d.nu.end()); // y = 0 .. 90
-    double hydro_half_mass = 0.0;
-    for (int j = n / 2; j < n; ++j)
-        hydro_half_mass += 0.5 * (d.nu[j] + d.nu[j + 1]);
-    const auto theory = shoot(th, hydro_half_mass, 90.0, 1.0, 0.01, 0.5);
-    ASSERT_EQ(theory.size(), upper.size());
-    const double peak = *std::max_element(d.nu.begin(), d.nu.end());
-    const double diff = max_difference(upper, theory);
-    EXPECT_LT(diff, 0.02 * peak) << "nu(0): hydro " << upper.front() << " theory "
-                                 << theory.front();
-    // symmetric solution
-    for (int j = 0; j <= n; ++j)
-        EXPECT_NEAR(d.nu[j], d.nu[n - j], 1e-9);
-    RecordProperty("steady_theory_max_dnu_over_peak", std::to_string(diff / peak));
+    // with each form of the collisional dissipation (the test's own solver writes chi out)
+    for (auto form :
+         {gs::kinetic::DissipationModel::jenkins_richman, gs::kinetic::DissipationModel::printed}) {
+        SCOPED_TRACE(gs::kinetic::to_string(form));
+        const auto r = steady_run(HydroModel::full, 1.0, 1.0, 4e6, form);
+        const auto& s = r.summary;
+        ASSERT_TRUE(s.steady) << s.residual_norm;
+        // steady: uniform stresses (to round-off of the discrete fluxes)
+        EXPECT_LT(s.p_yy_spread, 1e-8 * s.p_yy_mean);
+        EXPECT_LT(s.p_xy_spread, 1e-8 * std::abs(s.p_xy_mean));
+        const auto& d = r.profiles.back().profile;
+        const int n = static_cast<int>(d.y.size()) - 1; // 180 intervals, centre node n/2
+        SteadyTheory th{s.p_yy_mean, s.p_xy_mean, 0.798};
+        th.chi_factor = form == gs::kinetic::DissipationModel::printed ? 1.0 : 2.0;
+        const std::vector<double> upper(d.nu.begin() + n / 2, d.nu.end()); // y = 0 .. 90
+        double hydro_half_mass = 0.0;
+        for (int j = n / 2; j < n; ++j)
+            hydro_half_mass += 0.5 * (d.nu[j] + d.nu[j + 1]);
+        const auto theory = shoot(th, hydro_half_mass, 90.0, 1.0, 0.01, 0.5);
+        ASSERT_EQ(theory.size(), upper.size());
+        const double peak = *std::max_element(d.nu.begin(), d.nu.end());
+        const double diff = max_difference(upper, theory);
+        EXPECT_LT(diff, 0.02 * peak)
+            << "nu(0): hydro " << upper.front() << " theory " << theory.front();
+        // the other form of chi does not fit this steady state
+        SteadyTheory other = th;
+        other.chi_factor = 3.0 - th.chi_factor;
+        const auto wrong = shoot(other, hydro_half_mass, 90.0, 1.0, 0.01, 0.5);
+        if (wrong.size() == upper.size()) {
+            EXPECT_GT(max_difference(upper, wrong), 0.05 * peak);
+        }
+        // symmetric solution
+        for (int j = 0; j <= n; ++j)
+            EXPECT_NEAR(d.nu[j], d.nu[n - j], 1e-9);
+        RecordProperty(std::string("steady_theory_max_dnu_over_peak_") +
+                           gs::kinetic::to_string(form),
+                       std::to_string(diff / peak));
+    }
 }
 
 TEST(HydroSteady, GridRefinementChangesTheSteadyProfileLittle) {

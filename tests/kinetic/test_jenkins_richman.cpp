@@ -36,11 +36,11 @@ TEST(JenkinsRichman, DerivativesMatchFiniteDifference) {
     for (double e : {0.798, 0.3, 1.0}) {
         for (double nu = 0.001; nu <= 0.81; nu += (nu < 0.1 ? 0.003 : 0.0071)) {
             const double h = fd_step(nu);
-            const auto an = jenkins_richman_derivative(nu, e);
-            const auto c = jenkins_richman(nu, e);
+            const auto an = jenkins_richman_derivative(nu, e, {});
+            const auto c = jenkins_richman(nu, e, {});
             for (int i = 0; i < 5; ++i) {
                 const double fd = five_point_derivative(
-                    [&](double x) { return member(jenkins_richman(x, e), i); }, nu, h);
+                    [&](double x) { return member(jenkins_richman(x, e, {}), i); }, nu, h);
                 const double scale =
                     std::abs(member(an, i)) +
                     std::abs(member(c, i)) / std::min(nu, close_packing_fraction - nu);
@@ -56,7 +56,7 @@ TEST(JenkinsRichman, TableValuesAtOnePoint) {
     const double nu = 0.3, e = 0.798;
     const double g = radial_distribution(nu, e);
     const double dg = radial_distribution_derivative(nu, e);
-    const auto c = jenkins_richman(nu, e);
+    const auto c = jenkins_richman(nu, e, {});
     EXPECT_NEAR(c.p, 0.5 * nu * (1 + (1 + e) * nu * g), 1e-15);
     EXPECT_NEAR(c.xi, (1 + e) * nu * nu * g / std::sqrt(2 * pi), 1e-15);
     const double eta =
@@ -80,14 +80,15 @@ TEST(JenkinsRichman, ElasticLimit) {
     // lambda vanishes at e = 1, and kappa reduces to kappa_0 [1/g + 3 nu + (9/4 + 8/pi) nu^2 g]
     // with kappa_0 = sqrt(2 pi)/8 (PAPER-NOTES 3, table as printed).
     for (double nu : {0.01, 0.2, 0.5, 0.75}) {
-        const auto c = jenkins_richman(nu, 1.0);
+        const auto c = jenkins_richman(nu, 1.0, {});
         EXPECT_EQ(c.lambda, 0.0);
-        EXPECT_EQ(jenkins_richman_derivative(nu, 1.0).lambda, 0.0);
+        EXPECT_EQ(jenkins_richman_derivative(nu, 1.0, {}).lambda, 0.0);
         const double g = radial_distribution(nu, 1.0);
         const double k =
             std::sqrt(2 * pi) / 8 * (1 / g + 3 * nu + (9.0 / 4 + 8 / pi) * nu * nu * g);
         EXPECT_NEAR(c.kappa, k, 1e-13 * k);
-        EXPECT_EQ(collisional_dissipation_coefficient(nu, 1.0), 0.0);
+        EXPECT_EQ(collisional_dissipation_coefficient(nu, 1.0, {}), 0.0);
+        EXPECT_EQ(uniform_dissipation_coefficient(nu, 1.0, {}), 0.0);
     }
 }
 
@@ -96,7 +97,7 @@ TEST(JenkinsRichman, DiluteLimit) {
     // pi)/((1+e)(19-15e)), xi -> 0, and lambda -> -sqrt(pi/2) 3e(1-e)/(16(19-15e)) * 8 (since 4/g
     // -> 4, (2g+nu g')->2).
     const double e = 0.798, nu = 1e-9;
-    const auto c = jenkins_richman(nu, e);
+    const auto c = jenkins_richman(nu, e, {});
     EXPECT_NEAR(c.p / nu, 0.5, 1e-8);
     EXPECT_NEAR(c.eta, std::sqrt(pi / 2) / (7 - 3 * e), 1e-8);
     EXPECT_NEAR(c.kappa, std::sqrt(2 * pi) / ((1 + e) * (19 - 15 * e)), 1e-8);
@@ -104,24 +105,33 @@ TEST(JenkinsRichman, DiluteLimit) {
     EXPECT_NEAR(c.lambda, -std::sqrt(pi / 2) * 3 * e * (1 - e) / (16 * (19 - 15 * e)) * 8, 1e-8);
 }
 
-TEST(JenkinsRichman, DissipationEqualsOneMinusEXiWithoutCompression) {
-    // chi*(div u = 0) = (1 - e^2)/sqrt(2 pi) nu^2 g theta^(3/2) = (1 - e) xi theta^(3/2).
+TEST(JenkinsRichman, DissipationIsTwiceOneMinusEXiWithoutCompression) {
+    // Jenkins-Richman (default): chi*(div u = 0) = sqrt(2/pi)(1 - e^2) nu^2 g theta^(3/2)
+    // = 2 (1 - e) xi theta^(3/2); the printed form is half of it (docs/kinetic.md).
+    const Closures printed{{}, Dissipation{DissipationModel::printed}};
     for (double nu : {0.05, 0.4, 0.79}) {
         const double e = 0.798, theta = 2.3;
-        const double chi = collisional_dissipation(nu, theta, 0.0, e);
-        EXPECT_NEAR(chi, (1 - e) * jenkins_richman(nu, e).xi * std::pow(theta, 1.5), 1e-13 * chi);
-        // compression (div u < 0) increases the loss, linearly in div u
-        const double c = collisional_dissipation_coefficient(nu, e);
-        EXPECT_NEAR(collisional_dissipation(nu, theta, -0.1, e),
-                    chi + c * theta * 3 * std::sqrt(pi / 2) * 0.1, 1e-13 * chi);
+        const double chi = collisional_dissipation(nu, theta, 0.0, e, {});
+        const double xi = jenkins_richman(nu, e, {}).xi;
+        EXPECT_NEAR(chi, 2 * (1 - e) * xi * std::pow(theta, 1.5), 1e-13 * chi);
+        EXPECT_NEAR(uniform_dissipation_coefficient(nu, e, {}), 2 * (1 - e) * xi, 1e-14 * xi);
+        EXPECT_NEAR(collisional_dissipation(nu, theta, 0.0, e, printed), 0.5 * chi, 1e-13 * chi);
+        EXPECT_NEAR(uniform_dissipation_coefficient(nu, e, printed), (1 - e) * xi, 1e-14 * xi);
+        // compression (div u < 0) increases the loss, linearly in div u, by the same factor
+        for (const Closures& cl : {Closures{}, printed}) {
+            const double c = collisional_dissipation_coefficient(nu, e, cl);
+            const double c0 = collisional_dissipation(nu, theta, 0.0, e, cl);
+            EXPECT_NEAR(collisional_dissipation(nu, theta, -0.1, e, cl),
+                        c0 + c * theta * 3 * std::sqrt(pi / 2) * 0.1, 1e-13 * c0);
+        }
     }
 }
 
 TEST(JenkinsRichman, OutsideRangeThrows) {
-    EXPECT_THROW(jenkins_richman(0.0, 0.798), std::domain_error);
-    EXPECT_THROW(jenkins_richman(0.83, 0.798), std::domain_error);
-    EXPECT_THROW(jenkins_richman_derivative(0.82, 0.798), std::domain_error);
-    EXPECT_THROW(collisional_dissipation_coefficient(-1.0, 0.798), std::domain_error);
+    EXPECT_THROW(jenkins_richman(0.0, 0.798, {}), std::domain_error);
+    EXPECT_THROW(jenkins_richman(0.83, 0.798, {}), std::domain_error);
+    EXPECT_THROW(jenkins_richman_derivative(0.82, 0.798, {}), std::domain_error);
+    EXPECT_THROW(collisional_dissipation_coefficient(-1.0, 0.798, {}), std::domain_error);
 }
 
 TEST(YoonJenkins, PaperValues) {

@@ -20,7 +20,7 @@ using namespace gs::steady;
 
 TEST(JohnsonJackson, WallConditionsHoldAndGiveTheStresses) {
     SteadyParameters sp;
-    const JohnsonJacksonWall wall{0.20, 0.24};
+    const gs::kinetic::JohnsonJacksonWall wall{0.20, 0.24};
     const auto jj = solve_steady_johnson_jackson(sp, wall);
     const auto& s = jj.profile.summary;
     EXPECT_GT(s.pressure, 0);

@@ -44,18 +44,19 @@ double simpson_mean(const std::vector<double>& y, const std::vector<double>& f) 
 TEST(SteadyEquation, FAndGFromTheTable) {
     // F = alpha^(-3/2) [(1/2 + (1+e)/2 d(nu^2 g)/dnu) kappa/alpha - lambda], alpha = p(nu).
     const double e = 0.798, eps = 3e-4;
-    const SteadyEquation eq{e, eps};
+    const SteadyEquation eq(e, eps, {});
     for (double nu : {0.01, 0.121, 0.5, 0.8}) {
-        const auto c = gs::kinetic::jenkins_richman(nu, e);
-        const auto d = gs::kinetic::jenkins_richman_derivative(nu, e);
+        const auto c = gs::kinetic::jenkins_richman(nu, e, {});
+        const auto d = gs::kinetic::jenkins_richman_derivative(nu, e, {});
         // d alpha/dnu from the table's p: 1/2 + (1+e)/2 d(nu^2 g)/dnu = d.p
         const double F = std::pow(c.p, -1.5) * (d.p * c.kappa / c.p - c.lambda);
         EXPECT_NEAR(eq.diffusivity(nu), F, 1e-13 * F);
-        const double G = eps * 2 * std::sqrt(c.p) / c.eta - (1 - e) * c.xi / std::pow(c.p, 1.5);
+        // Jenkins-Richman's chi (the default closure) = 2 (1 - e) xi theta^(3/2) (docs/kinetic.md)
+        const double G = eps * 2 * std::sqrt(c.p) / c.eta - 2 * (1 - e) * c.xi / std::pow(c.p, 1.5);
         EXPECT_NEAR(eq.source(nu), G, 1e-13 * std::abs(G));
         EXPECT_GT(eq.diffusivity(nu), 0); // conduction, not anti-diffusion
     }
-    EXPECT_NEAR(SteadyEquation({e, uniform_shear_epsilon(0.121, e)}).source(0.121), 0, 1e-16);
+    EXPECT_NEAR(SteadyEquation(e, uniform_shear_epsilon(0.121, e, {}), {}).source(0.121), 0, 1e-16);
 }
 
 TEST(SteadySolver, PaperCaseSatisfiesOdeMassAndSymmetry) {
@@ -76,7 +77,7 @@ TEST(SteadySolver, PaperCaseSatisfiesOdeMassAndSymmetry) {
             EXPECT_NEAR(r.nu[i], r.nu[j], 1e-14);
             EXPECT_NEAR(r.u_x[i], -r.u_x[j], 1e-14);
             // equation of state and the shear stress (eq. du/dy-theta)
-            const auto c = gs::kinetic::jenkins_richman(r.nu[i], s.restitution);
+            const auto c = gs::kinetic::jenkins_richman(r.nu[i], s.restitution, {});
             EXPECT_NEAR(c.p * r.theta[i], p, 1e-13 * p);
             EXPECT_NEAR(-0.5 * c.eta * std::sqrt(r.theta[i]) * r.du_x_dy[i], -0.0017, 1e-15);
         }
@@ -110,7 +111,7 @@ TEST(SteadySolver, SecondOrderOdeFromNuAlone) {
         // the full second-order ODE from nu alone: D(F(nu) D nu) - G, nested 6th-order
         // differences (does not use the solver's w = F nu')
         const double h = r.y[1] - r.y[0];
-        const SteadyEquation eq{s.restitution, s.epsilon};
+        const SteadyEquation eq(s.restitution, s.epsilon, s.closures);
         std::vector<double> w(n, 0.0);
         auto d6 = [&](const std::vector<double>& f, std::size_t i) {
             return (-f[i - 3] + 9 * f[i - 2] - 45 * f[i - 1] + 45 * f[i + 1] - 9 * f[i + 2] +
@@ -151,7 +152,7 @@ TEST(SteadySolver, FirstIntegralAgainstIndependentQuadrature) {
     auto sp = paper(0.1);
     sp.method = SteadyMethod::shooting;
     const auto r = solve_steady(sp);
-    const SteadyEquation eq{0.798, r.summary.epsilon};
+    const SteadyEquation eq(0.798, r.summary.epsilon, {});
     const std::size_t n = r.y.size();
     for (std::size_t i : {n / 2 + 50, n / 2 + 170, n / 2 + 400, n - 1}) {
         const double FG = boost::math::quadrature::gauss_kronrod<double, 31>::integrate(
@@ -168,7 +169,7 @@ TEST(SteadySolver, UniformShearLimit) {
         SteadyParameters sp;
         sp.method = m;
         sp.pressure = 0.1;
-        sp.shear_stress = -sp.pressure * std::sqrt(uniform_shear_epsilon(0.121, 0.798));
+        sp.shear_stress = -sp.pressure * std::sqrt(uniform_shear_epsilon(0.121, 0.798, {}));
         const auto r = solve_steady(sp);
         for (double nu : r.nu)
             EXPECT_NEAR(nu, 0.121, 1e-9);
@@ -184,9 +185,12 @@ TEST(SteadySolver, UniformShearLimit) {
 TEST(SteadySolver, DenseWallLayersAroundDiluteCentre) {
     // epsilon above the uniform value: viscous heating wins in the dilute centre and the
     // dense material sits at the walls.  Both methods must find it and agree.
+    // (The printed chi: with Jenkins-Richman's the same state needs 2 epsilon in a channel
+    // narrower by sqrt(2), TheDissipationClosureScalesEpsilon.)
     SteadyParameters sp;
+    sp.closures.chi.model = gs::kinetic::DissipationModel::printed;
     sp.pressure = 0.01;
-    sp.shear_stress = -sp.pressure * std::sqrt(0.07);
+    sp.shear_stress = -sp.pressure * std::sqrt(0.07); // 10 % above the uniform value 0.0637
     sp.shape = ClusterShape::walls;
     const auto q = solve_steady(sp);
     sp.method = SteadyMethod::shooting;
@@ -242,4 +246,58 @@ TEST(SteadySolver, InvalidInputAndNoSolution) {
     EXPECT_THROW(solve_steady(sp), std::runtime_error);
     EXPECT_THROW(parse_steady_method("euler"), gs::InputError);
     EXPECT_THROW(parse_cluster_shape("ring"), gs::InputError);
+}
+
+TEST(SteadySolver, TheDissipationClosureScalesEpsilon) {
+    // G = epsilon H(nu) - X(nu): doubling the loss X (printed -> Jenkins-Richman) together with
+    // epsilon doubles G, which in d/dy[F nu'] = G is y -> y / sqrt(2).  So the Jenkins-Richman
+    // profile at 2 epsilon in a channel Delta is the printed one at epsilon in sqrt(2) Delta,
+    // point by point on grids of the same number of points (and theta = p/alpha(nu) alike).
+    SteadyParameters printed;
+    printed.closures.chi.model = gs::kinetic::DissipationModel::printed;
+    printed.pressure = 0.1;
+    printed.shear_stress = -0.0017;
+    printed.channel_width = 180.0 * std::sqrt(2.0);
+    SteadyParameters jr = printed;
+    jr.closures.chi.model = gs::kinetic::DissipationModel::jenkins_richman;
+    jr.channel_width = 180.0;
+    jr.shear_stress = printed.shear_stress * std::sqrt(2.0);
+    const auto a = solve_steady(printed), b = solve_steady(jr);
+    EXPECT_NEAR(a.summary.nu_center, b.summary.nu_center, 1e-9);
+    EXPECT_NEAR(a.summary.nu_wall, b.summary.nu_wall, 1e-9 * a.summary.nu_wall);
+    EXPECT_LT(max_abs_diff(a.nu, b.nu), 1e-7);
+    EXPECT_NEAR(a.summary.theta_wall, b.summary.theta_wall, 1e-7 * a.summary.theta_wall);
+    EXPECT_NEAR(a.summary.cluster_width, std::sqrt(2.0) * b.summary.cluster_width,
+                1e-3 * a.summary.cluster_width);
+    // with the same epsilon and channel, Jenkins-Richman's (doubled) loss makes the centre
+    // denser and the dilute wall region more dilute, hence hotter (theta = p / alpha)
+    printed.channel_width = 180.0;
+    jr.shear_stress = printed.shear_stress;
+    const auto p1 = solve_steady(printed), c = solve_steady(jr);
+    EXPECT_GT(c.summary.nu_center, p1.summary.nu_center);
+    EXPECT_LT(c.summary.nu_wall, p1.summary.nu_wall);
+    EXPECT_EQ(c.summary.closures.chi.model, gs::kinetic::DissipationModel::jenkins_richman);
+    // and the model's energy budget closes with either form
+    for (const auto* r : {&p1, &c})
+        EXPECT_LT(std::abs(r->summary.energy.balance_residual), 1e-9);
+}
+
+TEST(SteadySolver, EveryRadialDistributionGivesASolutionThatHoldsTheMass) {
+    for (auto m : {gs::kinetic::RadialDistributionModel::volfson,
+                   gs::kinetic::RadialDistributionModel::henderson,
+                   gs::kinetic::RadialDistributionModel::torquato}) {
+        SteadyParameters sp = paper(0.1);
+        sp.closures.g.model = m;
+        const auto q = solve_steady(sp);
+        SCOPED_TRACE(gs::kinetic::to_string(m));
+        EXPECT_NEAR(q.summary.mean_fraction, 0.121, 1e-8);
+        // Torquato's g has a kink at nu_f = 0.69: F (through g') jumps there and the cell
+        // balance, integrated by 5-point Gauss-Legendre across the jump, is only 1e-2 accurate;
+        // the two independent methods still agree (below).
+        EXPECT_LT(q.summary.residual,
+                  m == gs::kinetic::RadialDistributionModel::torquato ? 2e-2 : 1e-5);
+        EXPECT_LT(q.summary.nu_center, sp.closures.g.singular_fraction());
+        sp.method = SteadyMethod::shooting;
+        EXPECT_LT(max_abs_diff(q.nu, solve_steady(sp).nu), 1e-4);
+    }
 }

@@ -1,0 +1,33 @@
+#pragma once
+// Reading the kinetic theory's choices from the configuration, for every command that uses
+// the kinetic library (steady, hydro, and later consumers): the restitution, the closures
+// (kinetic.radial_distribution, kinetic.dissipation) and the Johnson-Jackson wall closure
+// ([johnson_jackson]).  The physics libraries take the resulting value types; they never
+// parse files.
+#include "core/config.hpp"
+#include "kinetic/closures.hpp"
+#include "kinetic/wall_conditions.hpp"
+
+#include <string>
+#include <vector>
+
+namespace gs::cli {
+
+// kinetic.restitution (default: the paper's e = 0.798), in [0, 1].
+double restitution_from_config(core::Config& cfg);
+
+// kinetic.radial_distribution: "volfson" (the paper's eq. CS-f, default), "henderson",
+// "torquato"; kinetic.dissipation: "jenkins_richman" (default) or "printed".
+kinetic::Closures closures_from_config(core::Config& cfg);
+
+// [johnson_jackson] roughness (phi, default the paper's 0.20), hardness (Phi, 0.24),
+// prefactor (c of eqs. 8.4, 8.7, default pi/4).  The section is named after the physics; the
+// DEM's [wall] section is the wall's geometry and motion (docs/hydro.md says why the names
+// differ).  The keys these replaced (steady.roughness, steady.hardness, hydro.roughness,
+// hydro.hardness, hydro.wall_prefactor) are refused with a message naming the new key.
+kinetic::JohnsonJacksonWall johnson_jackson_from_config(core::Config& cfg);
+
+// The sections read by the functions above (for check_all_used_in).
+inline const std::vector<std::string> kKineticSections = {"kinetic", "johnson_jackson"};
+
+} // namespace gs::cli
