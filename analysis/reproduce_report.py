@@ -27,18 +27,13 @@ from matplotlib.collections import EllipseCollection  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import reproduce_methods as rm  # noqa: E402
+import reproduce_stages as rs  # noqa: E402
+from paper_values import PAPER  # noqa: E402  (data/paper_values.json)
 
-PAPER = {
-    "e_bar": 0.85, "e": 0.798, "beta0": 0.769235, "cot_gamma_c": 1.56734, "slope": 1.12442,
-    "contact_fraction": 0.01014, "multibody_fraction": 0.024,
-    "p_with": 0.06, "p_without": 0.1, "tau": -0.0017, "phi": 0.20, "Phi": 0.24,
-}
-RUNS = {
-    "rot": "with tangential forces (paper's eta_n: e_bar = 0.885)",
-    "fric": "without tangential forces (paper's eta_n)",
-    "ebar085": "with tangential forces, stated e_bar = 0.85",
-}
-RUN_SHORT = {"rot": "with tangential", "fric": "without tangential", "ebar085": "e_bar = 0.85"}
+RUNS = rs.RUNS  # data/reproduce_stages.json
+RUN_SHORT = rs.RUN_SHORT
+CHI = rs.DISSIPATION  # the first is the default
+CHI_DEFAULT, CHI_PRINTED = CHI[0], CHI[1]
 COLORS = {"rot": "C0", "fric": "C3", "ebar085": "C2"}
 PAPER_TIMES = [20.0, 60.0, 380.0]
 DPI = 110
@@ -121,7 +116,7 @@ def analyse(S):
     A["mode"] = mode
     dem_settings = S.manifest.get("settings", {}).get("dem", {})
     for key in RUNS:
-        name = "dem_" + key
+        name = rs.dem(key)
         s = S.summary(name)
         if s is None:
             A["runs"][key] = {"status": S.info.get(name, {}).get("status", "missing")}
@@ -166,29 +161,30 @@ def analyse(S):
         A["runs"][key] = r
 
     # collisions
-    c = S.summary("collide")
+    c = S.summary(rs.COLLIDE[0])
     if c:
         A["collide"] = {k: c.get(k) for k in ("e_bar_analytic", "e_bar_measured", "beta0_analytic",
                                               "beta0_measured", "beta0_measured_with_mu", "cot_gamma_c",
                                               "walton_slope", "e_yoon_jenkins", "contact_duration_analytic",
                                               "e_wall_analytic")}
-    c2 = S.summary("collide_ebar085")
+    c2 = S.summary(rs.COLLIDE[1])
     if c2:
         A["collide_ebar085"] = {k: c2.get(k) for k in ("e_bar_analytic", "e_bar_measured", "e_yoon_jenkins",
                                                         "beta0_analytic", "cot_gamma_c")}
 
     # steady theory
     A["steady"] = {}
-    for key in RUNS:
-        for variant in ("paper", "fit", "measured", "jj"):
-            name = f"steady_{key}_{variant}"
-            if name not in S.info:
-                continue
+    names = [rs.steady(key, v, chi["suffix"]) for key in RUNS for v in rs.STEADY_VARIANTS for chi in CHI]
+    names += [rs.steady(rs.G_SENSITIVITY["steady_run"], rs.G_SENSITIVITY["steady_variant"], CHI_DEFAULT["suffix"],
+                        g["suffix"]) for g in rs.RADIAL[1:]]
+    for name in names:
+        if name in S.info:
             s = S.summary(name)
             entry = {"status": S.info[name].get("status"), "exit_code": S.info[name].get("exit_code")}
             if s:
                 entry.update({k: s.get(k) for k in ("p", "tau", "e", "epsilon", "shape", "nu_center", "nu_wall",
-                                                    "theta_center", "theta_wall", "u_x_wall", "cluster_width")})
+                                                    "theta_center", "theta_wall", "u_x_wall", "cluster_width",
+                                                    "dissipation", "radial_distribution")})
                 entry["energy_balance"] = rm.energy_balance(s)
                 if "fit" in s:
                     f = s["fit"]
@@ -204,10 +200,11 @@ def analyse(S):
     # hydro
     A["hydro"] = {}
     hs = S.manifest.get("settings", {}).get("hydro", {})
-    dem_rot = {t: (p["y"], p["nu"]) for t, p in S.profiles("dem_rot").items()}
+    dem_rot = {t: (p["y"], p["nu"]) for t, p in S.profiles(rs.dem(rs.HYDRO_RUN)).items()}
     targets = [t for t in hs.get("rescale_targets", []) if t in dem_rot]
-    for model in ("full", "simplified"):
-        name = "hydro_" + model
+    hnames = [rs.hydro(m, chi["suffix"]) for chi in CHI for m in rs.HYDRO_MODELS]
+    hnames += [rs.hydro(rs.G_SENSITIVITY["hydro_model"], CHI_DEFAULT["suffix"], g["suffix"]) for g in rs.RADIAL[1:]]
+    for name in hnames:
         s = S.summary(name)
         entry = {"status": S.info.get(name, {}).get("status", "missing")}
         if s:
@@ -215,6 +212,7 @@ def analyse(S):
             attempts = S.info[name].get("attempts", [])
             entry.update({"integrator": s.get("integrator"), "status_run": s.get("status"),
                           "restitution": s.get("restitution"), "wall_seconds": s.get("wall_seconds"),
+                          "dissipation": s.get("dissipation"), "radial_distribution": s.get("radial_distribution"),
                           "attempts": [a.get("exit_code") for a in attempts]})
             for t in PAPER_TIMES:
                 if t in S.profiles(name):
@@ -244,12 +242,12 @@ def paper_times(profs, quick):
 
 
 def fig_configurations(S, out, quick):
-    snaps = time_files(S.dir("dem_rot") / "snapshots")
+    snaps = time_files(S.dir(rs.dem("rot")) / "snapshots")
     want = [0, 5, 20, 30] if quick else [0, 20, 60, 120, 380, 1000, 2000, 3000]
     times = [t for t in want if t in snaps]
     if not times:
         raise RuntimeError("no snapshots of dem_rot")
-    s = S.summary("dem_rot")
+    s = S.summary(rs.dem("rot"))
     lx, half = s["box_lx"], 0.5 * s["box_ly"]
     ncol = 4
     nrow = math.ceil(len(times) / ncol)
@@ -278,12 +276,12 @@ def fig_configurations(S, out, quick):
 
 
 def fig_configurations_late(S, out, quick):
-    rows = [k for k in RUNS if S.ok("dem_" + k)]
+    rows = [k for k in RUNS if S.ok(rs.dem(k))]
     times = [20, 30] if quick else [380, 3000]
     fig, axes = plt.subplots(len(rows), len(times), figsize=(3.2 * len(times), 3.2 * len(rows)), squeeze=False)
     for i, k in enumerate(rows):
-        snaps = time_files(S.dir("dem_" + k) / "snapshots")
-        s = S.summary("dem_" + k)
+        snaps = time_files(S.dir(rs.dem(k)) / "snapshots")
+        s = S.summary(rs.dem(k))
         lx, half = s["box_lx"], 0.5 * s["box_ly"]
         for j, t in enumerate(times):
             ax = axes[i, j]
@@ -310,7 +308,7 @@ def fig_configurations_late(S, out, quick):
 def fig_energy(S, out, quick, A):
     fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
     for k in RUNS:
-        e = S.csv("dem_" + k, "energy.csv")
+        e = S.csv(rs.dem(k), "energy.csv")
         if e is None:
             continue
         sel = e["t"] <= 380
@@ -348,13 +346,13 @@ def fig_energy(S, out, quick, A):
 
 
 def fig_uy(S, out, quick):
-    profs = S.profiles("dem_rot")
+    profs = S.profiles(rs.dem("rot"))
     times = [t for t in ((30.0,) if quick else (60.0, 380.0)) if t in profs]
     fig, axes = plt.subplots(1, len(times), figsize=(5 * len(times), 3.5), squeeze=False)
     for ax, t, lab in zip(axes[0], times, "ab"):
         p = profs[t]
         ax.plot(p["y"], p["u_y"], "o", mfc="none", ms=3, color="C0", label="with tangential")
-        pf = S.profiles("dem_fric").get(t)
+        pf = S.profiles(rs.dem("fric")).get(t)
         if pf is not None:
             ax.plot(pf["y"], pf["u_y"], ".", ms=3, color="C3", alpha=0.6, label="without")
         ax.axhline(0, color="gray", lw=0.5)
@@ -374,8 +372,8 @@ def poly(coeffs, powers, y):
 
 
 def fig_init(S, out, quick):
-    p = S.profiles("dem_rot").get(20.0)
-    fit = read_json(S.dir("hydro_full") / "init_fit.json") if S.ok("hydro_full") else None
+    p = S.profiles(rs.dem(rs.HYDRO_RUN)).get(20.0)
+    fit = read_json(S.dir(rs.hydro("full")) / "init_fit.json") if S.ok(rs.hydro("full")) else None
     if p is None:
         raise RuntimeError("no DEM profile at t = 20")
     fig, axes = plt.subplots(1, 4, figsize=(15, 3.4))
@@ -399,7 +397,7 @@ def fig_init(S, out, quick):
 
 
 def rescaled_time(A, model, td):
-    r = (A["hydro"].get("hydro_" + model) or {}).get("rescaling")
+    r = (A["hydro"].get(rs.hydro(model)) or {}).get("rescaling")
     if not r:
         return None, None
     return r["s"], 20.0 + r["s"] * (td - 20.0)
@@ -413,8 +411,8 @@ def nearest(d, t):
 
 
 def fig_nu_hydro(S, out, quick, A):
-    dem = S.profiles("dem_rot")
-    hyd = S.profiles("hydro_full")
+    dem = S.profiles(rs.dem(rs.HYDRO_RUN))
+    hyd = S.profiles(rs.hydro("full"))
     times = paper_times(dem, quick)
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(13, 4.4), gridspec_kw={"width_ratios": [1.6, 1]})
     for i, t in enumerate(times):
@@ -430,14 +428,15 @@ def fig_nu_hydro(S, out, quick, A):
     ax.set_ylabel("ν")
     ax.set_title("(a) area fraction", fontsize=9)
     ax.legend(fontsize=7, ncol=2)
-    for model, ls in (("full", "-"), ("simplified", "--")):
-        r = (A["hydro"].get("hydro_" + model) or {}).get("rescaling")
-        if not r:
-            continue
-        g = np.array(r["grid"])
-        m = np.array([np.nan if v is None else math.sqrt(v) for v in r["misfit"]])
-        ax2.semilogx(g, m, ls, marker=".", label=f"{model}: s = {r['s']:.3g}")
-        ax2.axvline(r["s"], ls=ls, color="gray", lw=0.7)
+    for chi, col in ((CHI_DEFAULT, "C0"), (CHI_PRINTED, "C3")):
+        for model, ls in (("full", "-"), ("simplified", "--")):
+            r = (A["hydro"].get(rs.hydro(model, chi["suffix"])) or {}).get("rescaling")
+            if not r:
+                continue
+            g = np.array(r["grid"])
+            m = np.array([np.nan if v is None else math.sqrt(v) for v in r["misfit"]])
+            ax2.semilogx(g, m, ls, marker=".", color=col, label=f"{model}, {chi['name']}: s = {r['s']:.3g}")
+            ax2.axvline(r["s"], ls=ls, color=col, lw=0.7)
     ax2.set_xlabel("time-rescaling factor s")
     ax2.set_ylabel("rms of ν_hydro − ν_DEM")
     ax2.set_title(f"(b) misfit over the DEM profiles at t = {label_times(S.manifest.get('settings', {}).get('hydro', {}).get('rescale_targets', []))}", fontsize=9)
@@ -452,8 +451,8 @@ def fig_nu_hydro(S, out, quick, A):
 
 
 def fig_hydro_fields(S, out, quick, A):
-    dem = S.profiles("dem_rot")
-    hyd = S.profiles("hydro_full")
+    dem = S.profiles(rs.dem(rs.HYDRO_RUN))
+    hyd = S.profiles(rs.hydro("full"))
     times = paper_times(dem, quick)
     fig, axes = plt.subplots(1, 3, figsize=(15, 3.8))
     for ax, q, lab in zip(axes, ("theta", "u_x", "u_y"), ("θ", "$u_x$", "$u_y$")):
@@ -479,9 +478,9 @@ def fig_hydro_fields(S, out, quick, A):
 
 
 def fig_simplified(S, out, quick):
-    hyd = S.profiles("hydro_simplified")
-    full = S.profiles("hydro_full")
-    times = paper_times(S.profiles("dem_rot"), quick)
+    hyd = S.profiles(rs.hydro("simplified"))
+    full = S.profiles(rs.hydro("full"))
+    times = paper_times(S.profiles(rs.dem(rs.HYDRO_RUN)), quick)
     fig, axes = plt.subplots(1, 4, figsize=(16, 3.6))
     for ax, q, lab in zip(axes, ("nu", "theta", "u_x", "u_y"), ("ν", "θ", "$u_x$", "$u_y$")):
         for i, t in enumerate(times):
@@ -502,27 +501,31 @@ def fig_simplified(S, out, quick):
             f"at t = {label_times(times)} (solid), from the same initial condition; dotted: the full model.")
 
 
-STEADY_STYLE = {"paper": ("-", "k", "paper's p, τ"), "fit": ("-", "C0", "fitted to our DEM"),
-                "measured": ("--", "C3", "measured at our walls"), "jj": (":", "C2", "Johnson-Jackson closure")}
+STEADY_STYLE = {"paper": ("k", "paper's p, τ"), "fit": ("C0", "fitted to our DEM"),
+                "measured": ("C3", "measured at our walls"), "jj": ("C2", "Johnson-Jackson closure")}
+CHI_STYLE = {CHI_DEFAULT["name"]: ("-", 1.3), CHI_PRINTED["name"]: (":", 1.0)}
 
 
 def fig_steady(S, out, quick, A, key):
-    sp = S.csv("dem_" + key, "steady_profile.csv")
+    sp = S.csv(rs.dem(key), "steady_profile.csv")
     if sp is None:
-        raise RuntimeError(f"no steady profile of dem_{key}")
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
+        raise RuntimeError(f"no steady profile of {rs.dem(key)}")
+    fig, axes = plt.subplots(1, 3, figsize=(15, 5.0))
     for ax, q, lab in zip(axes, ("nu", "theta", "u_x"), ("ν", "θ", "$u_x$")):
         err = sp[q + "_err"] if q + "_err" in sp.dtype.names else None
         ax.errorbar(sp["y"], sp[q], yerr=err, fmt="o", mfc="none", ms=3, color="k", elinewidth=0.5,
                     label="DEM (steady window)")
-        for variant, (ls, col, lab2) in STEADY_STYLE.items():
-            name = f"steady_{key}_{variant}"
-            if not S.ok(name):
-                continue
-            th = read_csv(S.dir(name) / "steady.csv")
-            st = A["steady"][name]
-            ax.plot(th["y"], th[q], ls, color=col, lw=1.2,
-                    label=f"{lab2}: p = {fmt(st['p'], 2)}, τ = {fmt(st['tau'], 2)}, e = {st['e']:.3f}")
+        for variant, (col, lab2) in STEADY_STYLE.items():
+            for chi in CHI:
+                name = rs.steady(key, variant, chi["suffix"])
+                if not S.ok(name):
+                    continue
+                th = read_csv(S.dir(name) / "steady.csv")
+                st = A["steady"][name]
+                ls, lw = CHI_STYLE[chi["name"]]
+                ax.plot(th["y"], th[q], ls, color=col, lw=lw,
+                        label=f"{lab2}, χ {chi['name']}: p = {fmt(st['p'], 2)}, τ = {fmt(st['tau'], 2)}, "
+                              f"e = {st['e']:.3f}")
         ax.set_xlabel("y  [σ]")
         ax.set_ylabel(lab)
         if q == "theta":
@@ -531,34 +534,92 @@ def fig_steady(S, out, quick, A, key):
             ax.set_ylim(0, 0.85)
     panel_labels(axes)
     handles, labels = axes[0].get_legend_handles_labels()
-    fig.legend(handles, labels, fontsize=7, loc="lower center", ncol=3, frameon=False)
-    fig.tight_layout(rect=(0, 0.13, 1, 1))
+    fig.legend(handles, labels, fontsize=6.5, loc="lower center", ncol=3, frameon=False)
+    fig.tight_layout(rect=(0, 0.2, 1, 1))
     fig.savefig(out, dpi=DPI)
     plt.close(fig)
     win = (A["runs"].get(key) or {}).get("steady_window")
-    missing = [v for v in STEADY_STYLE if f"steady_{key}_{v}" in S.info and not S.ok(f"steady_{key}_{v}")]
+    missing = [rs.steady(key, v, chi["suffix"]) for v in STEADY_STYLE for chi in CHI
+               if rs.steady(key, v, chi["suffix"]) in S.info and not S.ok(rs.steady(key, v, chi["suffix"]))]
     num = {"fric": "9", "rot": "10", "ebar085": "10b"}[key]
     txt = (f"Fig. {num}: steady-state theory (lines) against the DEM {RUNS[key]} (open circles, block errors; "
            f"steady window t = {win[0]:g}-{win[1]:g}) for nu (a), theta (b, log scale) and u_x (c). "
            "Theory: the paper's fitted p and tau with the paper's e; p, tau fitted to our profile; p, tau measured "
-           "at our walls; and the Johnson-Jackson closure (phi = 0.20, Phi = 0.24), the last three with the e of "
-           "our contact law." if win else "")
+           f"at our walls; and the Johnson-Jackson closure (phi = {PAPER['roughness']:g}, Phi = {PAPER['hardness']:g}), "
+           "the last three with the e of our contact law. Solid: Jenkins-Richman's collisional dissipation (the "
+           "default); dotted: the dissipation as printed in the paper (half of it)." if win else "")
     if missing:
         txt += " No steady solution (stage failed): " + ", ".join(missing) + "."
     return txt
 
 
+def fig_g_sensitivity(S, out, quick, A):
+    """How much the paper's steady profile and the hydro at t = 380 move with the radial distribution."""
+    run, variant, model = (rs.G_SENSITIVITY[k] for k in ("steady_run", "steady_variant", "hydro_model"))
+    t_h = 380.0  # the hydro runs to t = 380 in both modes; the DEM only in the full one
+    fig, axes = plt.subplots(1, 4, figsize=(17, 3.9))
+    dem = S.profiles(rs.dem(rs.HYDRO_RUN)).get(t_h)
+    if dem is not None:
+        axes[2].plot(dem["y"], dem["nu"], "o", mfc="none", ms=3, color="k", label=f"DEM t = {t_h:g}")
+    lines = []
+    base_s = base_h = None
+    for g, col, ls, lw in zip(rs.RADIAL, ("k", "C0", "C3"), ("-", "--", ":"), (2.2, 1.2, 1.2)):
+        sname = rs.steady(run, variant, CHI_DEFAULT["suffix"], g["suffix"])
+        hname = rs.hydro(model, CHI_DEFAULT["suffix"], g["suffix"])
+        if S.ok(sname):
+            th = read_csv(S.dir(sname) / "steady.csv")
+            axes[0].plot(th["y"], th["nu"], ls, color=col, lw=lw, label=g["label"])
+            axes[1].semilogy(th["y"], th["theta"], ls, color=col, lw=lw, label=g["label"])
+            st = A["steady"].get(sname) or {}
+            txt = (f"{g['name']}: steady nu(0) = {fmt(st.get('nu_center'), 4)}, theta(wall) = "
+                   f"{fmt(st.get('theta_wall'), 4)}")
+            if base_s is None:
+                base_s = th
+            else:
+                txt += f", max |d nu| = {fmt(float(np.max(np.abs(th['nu'] - base_s['nu']))), 3)}"
+            lines.append(txt)
+        hp = S.profiles(hname).get(t_h)
+        if hp is not None:
+            axes[2].plot(hp["y"], hp["nu"], ls, color=col, lw=lw, label=g["label"])
+            axes[3].semilogy(hp["y"], hp["theta"], ls, color=col, lw=lw, label=g["label"])
+            txt = f"{g['name']}: hydro max nu(t = {t_h:g}) = {fmt(float(np.max(hp['nu'])), 4)}"
+            if base_h is None:
+                base_h = hp
+            else:
+                txt += f", max |d nu| = {fmt(float(np.max(np.abs(hp['nu'] - base_h['nu']))), 3)}"
+            lines.append(txt)
+    if not lines:
+        raise RuntimeError("no stage of the radial-distribution comparison succeeded")
+    for ax, lab, title in zip(axes, ("ν", "θ", "ν", "θ"),
+                              ("(a) steady theory, the paper's p, τ", "(b) its temperature",
+                               f"(c) hydro ({model}) at t = {t_h:g}", f"(d) hydro θ at t = {t_h:g}")):
+        ax.set_xlabel("y  [σ]")
+        ax.set_ylabel(lab)
+        ax.set_title(title, fontsize=9)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out, dpi=DPI)
+    plt.close(fig)
+    A["g_sensitivity"] = lines
+    return ("Fig. 12 (ours): the closure family of the radial distribution at contact: the paper's g (Volfson blend, "
+            "default), Henderson's (1 - 7 nu/16)/(1 - nu)^2 and Torquato's (Henderson up to nu_f = 0.69, diverging at "
+            "nu_c = 0.82 above). (a, b) the steady theory with the paper's fitted p, tau (with tangential forces); "
+            f"(c, d) the full hydrodynamics from our DEM at t = 20, at t = {t_h:g}, all with Jenkins-Richman's "
+            "dissipation. " + "; ".join(lines) + ".")
+
+
 def fig_beta(S, out, quick):
-    d = S.csv("collide", "beta_vs_gamma.csv")
-    s = S.summary("collide")
+    d = S.csv(rs.COLLIDE[0], "beta_vs_gamma.csv")
+    s = S.summary(rs.COLLIDE[0])
     if d is None:
         raise RuntimeError("no collide output")
     fig, ax = plt.subplots(figsize=(5.5, 4))
     o = np.argsort(d["cot_gamma"])
     ax.plot(d["cot_gamma"][o], d["beta_walton"][o], "-", color="k", label="Walton, our model β₀, slope")
     xs = np.linspace(0, 4, 400)
-    bp = np.where(xs < PAPER["cot_gamma_c"], -1 + PAPER["slope"] * xs, PAPER["beta0"])
-    ax.plot(xs, bp, ":", color="gray", label="Walton, the paper's β₀ = 0.7692, slope 1.1244")
+    bp = np.where(xs < PAPER["cot_gamma_c"], -1 + PAPER["walton_slope"] * xs, PAPER["beta0"])
+    ax.plot(xs, bp, ":", color="gray",
+            label=f"Walton, the paper's β₀ = {PAPER['beta0']:.4f}, slope {PAPER['walton_slope']:.4f}")
     ax.plot(d["cot_gamma"], d["beta_measured"], "o", mfc="none", label=f"DEM, μ = 0.2, speed {s['impact_speed']:g}")
     ax.plot(d["cot_gamma"], d["beta_measured_slow"], "x", ms=4, label="DEM, speed/100")
     ax.set_xlim(0, 4)
@@ -591,24 +652,25 @@ def table_rows(A):
             parts.append(f"{RUN_SHORT[k]}: {fn(r)}")
         return "; ".join(parts)
 
-    rows.append(("e_bar (normal restitution)", "0.85",
+    P = PAPER
+    rows.append(("e_bar (normal restitution)", f"{P['e_bar']:g}",
                  f"{fmt(c.get('e_bar_analytic'), 5)} model, {fmt(c.get('e_bar_measured'), 5)} measured (paper's eta_n); "
                  f"{fmt(c2.get('e_bar_analytic'), 4)} in the e_bar = 0.85 run",
-                 "the paper's eta_n = 3 U/sigma gives 0.885, not 0.85 (PAPER-NOTES 2)"))
-    rows.append(("e (Yoon-Jenkins)", "0.798",
+                 f"the paper's eta_n = 3 U/sigma gives 0.885, not {P['e_bar']:g} (docs/paper-readings.md D5)"))
+    rows.append(("e (Yoon-Jenkins)", f"{P['restitution']:g}",
                  f"{fmt(c.get('e_yoon_jenkins'), 4)} from our e_bar; {fmt(c2.get('e_yoon_jenkins'), 4)} from 0.85",
                  "the theory fed with our DEM uses the e of our contact law; e = e_bar without tangential forces"))
-    rows.append(("beta_0", "0.769235",
+    rows.append(("beta_0", f"{P['beta0']:g}",
                  f"{fmt(c.get('beta0_analytic'), 5)} model; {fmt(c.get('beta0_measured'), 5)} measured (sticking, slow); "
                  f"{fmt(c.get('beta0_measured_with_mu'), 4)} with mu = 0.2 at 5 deg",
                  "docs/collisions.md"))
-    rows.append(("cot gamma_c", "1.56734", fmt(c.get("cot_gamma_c"), 6), "(1 + beta_0)/(mu (1 + e_bar) A)"))
-    rows.append(("Walton slope mu (1 + e_bar) A", "1.12442", fmt(c.get("walton_slope"), 6), ""))
-    rows.append(("contact fraction (steady)", "1.014 %",
+    rows.append(("cot gamma_c", f"{P['cot_gamma_c']:g}", fmt(c.get("cot_gamma_c"), 6), "(1 + beta_0)/(mu (1 + e_bar) A)"))
+    rows.append(("Walton slope mu (1 + e_bar) A", f"{P['walton_slope']:g}", fmt(c.get("walton_slope"), 6), ""))
+    rows.append(("contact fraction (steady)", pct(P["contact_fraction"], 4),
                  per_run(lambda r: f"{pct(r['contact_fraction'])} +- {pct(r['contact_fraction_err'], 2)} "
                                    f"(t <= 5: {pct(r.get('contact_fraction_t0_5'))})"),
                  "steady window of each run; our gas is much colder than the paper's fit implies"))
-    rows.append(("multi-body fraction of contacts", "2.4 %",
+    rows.append(("multi-body fraction of contacts", pct(P["multibody_fraction"], 2),
                  per_run(lambda r: f"{pct(r['multibody_fraction'])} +- {pct(r['multibody_fraction_err'], 2)} "
                                    f"(t <= 5: {pct(r.get('multibody_fraction_t0_5'))})"),
                  "ratio estimator over the steady window"))
@@ -646,7 +708,8 @@ def table_rows(A):
                  per_run(steady), "block vs final-state drift, docs/reproduce.md"))
 
     def steady_entry(key, variant):
-        return A["steady"].get(f"steady_{key}_{variant}") or {}
+        return A["steady"].get(rs.steady(key, variant, CHI_DEFAULT["suffix"])) or {}
+    theory_note = f" [theory: {CHI_DEFAULT['label']}; the printed form: next table]"
 
     def fitted(key):
         e = steady_entry(key, "fit")
@@ -655,8 +718,11 @@ def table_rows(A):
         f = e["fit"]
         return (f"{RUN_SHORT[key]}: p = {fmt(f['p'])} +- {fmt(f['p_error'], 2)}, tau = {fmt(f['tau'])} +- "
                 f"{fmt(f['tau_error'], 2)} (chi2/dof {fmt(f['chi2_per_dof'], 3)}, e = {e['e']:.3f})")
-    rows.append(("fitted p, tau (steady theory to DEM)", "p = 0.06 (with), 0.1 (without); tau = -0.0017",
-                 "; ".join(fitted(k) for k in RUNS), "P* = P/(rho_p U^2/4); least squares on nu, theta, u_x"))
+    rows.append(("fitted p, tau (steady theory to DEM)",
+                 f"p = {P['pressure_frictional']:g} (with), {P['pressure_frictionless']:g} (without); "
+                 f"tau = {P['shear_stress']:g}",
+                 "; ".join(fitted(k) for k in RUNS),
+                 "P* = P/(rho_p U^2/4); least squares on nu, theta, u_x" + theory_note))
 
     def measured(r):
         return (f"p = {fmt(r['p_wall'])} +- {fmt(r['p_wall_err'], 2)}, tau = {fmt(r['tau_wall'])} +- "
@@ -673,7 +739,8 @@ def table_rows(A):
         return f"{RUN_SHORT[key]}: epsilon = (tau/p)^2 = {fmt(eps)}: no steady solution ({e.get('error', e.get('status'))})"
     rows.append(("steady theory with the measured p, tau", "not done (p, tau fitted)",
                  "; ".join(measured_theory(k) for k in RUNS),
-                 "a dense-centre solution needs epsilon below about 0.06-0.08 (docs/steady.md)"))
+                 "a dense-centre solution needs epsilon below the uniform-shear value (about 0.11-0.16 with "
+                 "Jenkins-Richman's chi, half that with the printed one; docs/steady.md)" + theory_note))
 
     def balance(key, variant):
         e = steady_entry(key, variant)
@@ -683,8 +750,8 @@ def table_rows(A):
             return f"{variant}: {e.get('status', 'not run')}{why}"
         return f"{variant}: heat in / max wall work = {fmt(b['ratio'], 3)} ({'ok' if b['satisfied'] else 'violated'})"
     rows.append(("energy balance of the paper's fitted (p, tau)", "not discussed",
-                 "; ".join(f"{RUN_SHORT[k]}: " + balance(k, "paper") for k in ("rot", "fric")),
-                 "model heat needed through the walls vs abs(tau) U/2 (docs/steady.md)"))
+                 "; ".join(f"{RUN_SHORT[k]}: " + balance(k, "paper") for k in rs.PAPER_THEORY_RUNS),
+                 "model heat needed through the walls vs abs(tau) U/2 (docs/steady.md)" + theory_note))
     rows.append(("energy balance of our fitted and measured (p, tau)", "",
                  "; ".join(f"{RUN_SHORT[k]}: " + balance(k, "fit") + ", " + balance(k, "measured") for k in RUNS), ""))
 
@@ -694,11 +761,12 @@ def table_rows(A):
             return f"{RUN_SHORT[key]}: {e.get('status', 'not run')}"
         return (f"{RUN_SHORT[key]}: p = {fmt(e['p'])}, tau = {fmt(e['tau'])}, shape {e['shape']}, "
                 f"nu(0) = {fmt(e['nu_center'])}")
-    rows.append(("steady theory closed by Johnson-Jackson (phi = 0.20, Phi = 0.24)", "p, tau fitted instead",
-                 "; ".join(jj(k) for k in RUNS), "p and tau follow from the wall conditions"))
+    rows.append((f"steady theory closed by Johnson-Jackson (phi = {P['roughness']:g}, Phi = {P['hardness']:g})",
+                 "p, tau fitted instead",
+                 "; ".join(jj(k) for k in RUNS), "p and tau follow from the wall conditions" + theory_note))
 
     def resc(model):
-        h = A["hydro"].get("hydro_" + model) or {}
+        h = A["hydro"].get(rs.hydro(model, CHI_DEFAULT["suffix"])) or {}
         r = h.get("rescaling")
         if not r:
             return f"{model}: {h.get('status', 'not run')}"
@@ -706,17 +774,95 @@ def table_rows(A):
         return (f"{model}: s = {r['s']:.3g}{edge}, rms nu misfit {fmt(r['rms_best'], 3)} "
                 f"(s = 1: {fmt(r['rms_at_s1'], 3)}); {h.get('integrator')}")
     rows.append(("hydro time-rescaling factor s (t_h - 20 = s (t_DEM - 20))", "'once we rescale the time' (no value)",
-                 "; ".join(resc(m) for m in ("full", "simplified")),
-                 "fitted on nu over the DEM profiles after t = 20"))
+                 "; ".join(resc(m) for m in rs.HYDRO_MODELS),
+                 "fitted on nu over the DEM profiles after t = 20" + theory_note))
 
     def hyd380(model):
-        h = A["hydro"].get("hydro_" + model) or {}
+        h = A["hydro"].get(rs.hydro(model, CHI_DEFAULT["suffix"])) or {}
         c3 = h.get("cluster_t380") or {}
         return f"{model}: nu(0) = {fmt(c3.get('nu_centre'))}, max {fmt(c3.get('nu_max'))} at y = {fmt(c3.get('y_of_max'))}"
-    dem380 = (runs.get("rot") or {}).get("cluster_at_380") or {}
+    dem380 = (runs.get(rs.HYDRO_RUN) or {}).get("cluster_at_380") or {}
     rows.append(("nu at t = 380, hydro vs DEM (with tangential)", "'well agree'",
-                 "; ".join(hyd380(m) for m in ("full", "simplified")) +
-                 f"; DEM: nu(0) = {fmt(dem380.get('nu_centre'))}, max {fmt(dem380.get('nu_max'))}", ""))
+                 "; ".join(hyd380(m) for m in rs.HYDRO_MODELS) +
+                 f"; DEM: nu(0) = {fmt(dem380.get('nu_centre'))}, max {fmt(dem380.get('nu_max'))}",
+                 theory_note.strip()))
+    return rows
+
+
+def _num(x):
+    return x if isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) else None
+
+
+def _change(a, b, kind="ratio"):
+    """How a number moves from the printed chi (b) to Jenkins-Richman's (a)."""
+    a, b = _num(a), _num(b)
+    if a is None or b is None:
+        return "n/a"
+    if kind == "diff":
+        return f"{a - b:+.3g}"
+    if b == 0:
+        return "n/a"
+    return f"x {a / b:.3g}"
+
+
+def dissipation_rows(A):
+    """Every theory-versus-DEM number with both forms of the collisional dissipation:
+    (quantity, Jenkins-Richman (default), printed, change printed -> Jenkins-Richman)."""
+    rows = []
+    jr, pr = CHI_DEFAULT["suffix"], CHI_PRINTED["suffix"]
+
+    def st(key, variant, chi):
+        return A["steady"].get(rs.steady(key, variant, chi)) or {}
+
+    def status(e):
+        if e.get("status") == "ok":
+            return None
+        return e.get("error") or e.get("status", "not run")
+
+    for key in RUNS:
+        lab = RUN_SHORT[key]
+        if key in rs.PAPER_THEORY_RUNS:
+            a, b = st(key, "paper", jr), st(key, "paper", pr)
+            for q, name, kind in (("nu_center", "nu(0)", "diff"), ("theta_wall", "theta at the wall", "ratio"),
+                                  ("cluster_width", "cluster width", "ratio")):
+                rows.append((f"paper's p, tau ({lab}): {name}", status(a) or fmt(a.get(q), 4),
+                             status(b) or fmt(b.get(q), 4), _change(a.get(q), b.get(q), kind)))
+            ra = (a.get("energy_balance") or {}).get("ratio")
+            rb = (b.get("energy_balance") or {}).get("ratio")
+            rows.append((f"paper's p, tau ({lab}): heat in / max wall work", fmt(ra, 3), fmt(rb, 3), _change(ra, rb)))
+        a, b = st(key, "fit", jr), st(key, "fit", pr)
+        fa, fb = a.get("fit") or {}, b.get("fit") or {}
+        for q, name in (("p", "fitted p"), ("tau", "fitted tau")):
+            rows.append((f"{name} ({lab})",
+                         status(a) or f"{fmt(fa.get(q))} +- {fmt(fa.get(q + '_error'), 2)}",
+                         status(b) or f"{fmt(fb.get(q))} +- {fmt(fb.get(q + '_error'), 2)}",
+                         _change(fa.get(q), fb.get(q))))
+        for q, name in (("rms_nu", "fit rms residual of nu"), ("rms_theta", "fit rms residual of theta")):
+            rows.append((f"{name} ({lab})", fmt(fa.get(q), 3), fmt(fb.get(q), 3), _change(fa.get(q), fb.get(q))))
+        a, b = st(key, "measured", jr), st(key, "measured", pr)
+
+        def meas(e):
+            return status(e) or f"shape {e.get('shape')}, nu(0) = {fmt(e.get('nu_center'), 4)}"
+        rows.append((f"theory with the measured p, tau ({lab})", meas(a), meas(b), ""))
+        a, b = st(key, "jj", jr), st(key, "jj", pr)
+
+        def jj(e):
+            return status(e) or (f"p = {fmt(e.get('p'))}, tau = {fmt(e.get('tau'))}, shape {e.get('shape')}, "
+                                 f"nu(0) = {fmt(e.get('nu_center'), 4)}")
+        rows.append((f"Johnson-Jackson closure ({lab})", jj(a), jj(b), _change(a.get("p"), b.get("p")) + " in p"))
+    for model in rs.HYDRO_MODELS:
+        a = A["hydro"].get(rs.hydro(model, jr)) or {}
+        b = A["hydro"].get(rs.hydro(model, pr)) or {}
+        ra, rb = a.get("rescaling") or {}, b.get("rescaling") or {}
+        rows.append((f"hydro ({model}): time-rescaling factor s", fmt(ra.get("s"), 3), fmt(rb.get("s"), 3),
+                     _change(ra.get("s"), rb.get("s"))))
+        rows.append((f"hydro ({model}): rms nu misfit at s (at s = 1)",
+                     f"{fmt(ra.get('rms_best'), 3)} ({fmt(ra.get('rms_at_s1'), 3)})",
+                     f"{fmt(rb.get('rms_best'), 3)} ({fmt(rb.get('rms_at_s1'), 3)})",
+                     _change(ra.get("rms_best"), rb.get("rms_best"))))
+        ca, cb = a.get("cluster_t380") or {}, b.get("cluster_t380") or {}
+        rows.append((f"hydro ({model}): max nu at t = 380", fmt(ca.get("nu_max"), 3), fmt(cb.get("nu_max"), 3),
+                     _change(ca.get("nu_max"), cb.get("nu_max"), "diff")))
     return rows
 
 
@@ -743,22 +889,45 @@ def findings(A):
         else:
             s += f"steady state not established ({st.get('reason', 'n/a')})."
         out.append(s)
-    rot_fit = A["steady"].get("steady_rot_fit") or {}
+    jr, pr = CHI_DEFAULT["suffix"], CHI_PRINTED["suffix"]
+    out.append(f"The collisional dissipation of the theory is {CHI_DEFAULT['label']} (docs/kinetic.md: the printed "
+               "Section III formula is half of Jenkins and Richman's for disks, which is the 2D Enskog cooling rate; "
+               "our DEM's early cooling agrees with it). Every theory stage was also run with the printed form "
+               "(stage names ending in " + pr + "); the table 'Theory against DEM with both forms of the "
+               "dissipation' shows how each number moves.")
+    rot_fit = A["steady"].get(rs.steady("rot", "fit", jr)) or {}
+    rot_fit_p = A["steady"].get(rs.steady("rot", "fit", pr)) or {}
     if rot_fit.get("fit"):
-        out.append(f"The steady theory fitted to our steady profile (with tangential forces) needs p = "
-                   f"{fmt(rot_fit['fit']['p'])}, tau = {fmt(rot_fit['fit']['tau'])}, against the paper's 0.06 and -0.0017: "
-                   "our sheared gas is far colder than the state the paper's fit describes.")
-    bal = [(k, (A["steady"].get(f"steady_{k}_paper") or {}).get("energy_balance")) for k in ("rot", "fric")]
-    bal = [(k, b) for k, b in bal if b]
-    if bal:
-        out.append("With the paper's fitted (p, tau) the model's gas needs " +
-                   " and ".join(f"{fmt(b['ratio'], 3)} times ({RUN_SHORT[k]})" for k, b in bal) +
-                   " more heat through each wall than the wall can deliver (abs(tau) U/2): those pairs violate the "
-                   "model's energy balance.")
-    h = (A["hydro"].get("hydro_full") or {}).get("rescaling")
-    if h:
-        out.append(f"Hydro (full) against DEM: best time-rescaling factor s = {h['s']:.3g} (rms nu misfit "
-                   f"{fmt(h['rms_best'], 3)}; at s = 1: {fmt(h['rms_at_s1'], 3)}).")
+        s = (f"The steady theory fitted to our steady profile (with tangential forces) needs p = "
+             f"{fmt(rot_fit['fit']['p'])}, tau = {fmt(rot_fit['fit']['tau'])}")
+        if rot_fit_p.get("fit"):
+            s += f" (printed chi: p = {fmt(rot_fit_p['fit']['p'])}, tau = {fmt(rot_fit_p['fit']['tau'])})"
+        out.append(s + f", against the paper's {PAPER['pressure_frictional']:g} and {PAPER['shear_stress']:g}: our "
+                   "sheared gas is far colder than the state the paper's fit describes, with either form.")
+    for chi in (CHI_DEFAULT, CHI_PRINTED):
+        bal = [(k, (A["steady"].get(rs.steady(k, "paper", chi["suffix"])) or {}).get("energy_balance"))
+               for k in rs.PAPER_THEORY_RUNS]
+        bal = [(k, b) for k, b in bal if b]
+        if bal:
+            out.append(f"With the paper's fitted (p, tau) and {chi['label']} the model's gas needs " +
+                       " and ".join(f"{fmt(b['ratio'], 3)} times ({RUN_SHORT[k]})" for k, b in bal) +
+                       " more heat through each wall than the wall can deliver (abs(tau) U/2): those pairs violate "
+                       "the model's energy balance.")
+    meas = [(k, A["steady"].get(rs.steady(k, "measured", jr)) or {}, A["steady"].get(rs.steady(k, "measured", pr))
+             or {}) for k in RUNS]
+    ok_jr = [k for k, a, _ in meas if a.get("status") == "ok"]
+    ok_pr = [k for k, _, b in meas if b.get("status") == "ok"]
+    out.append(f"The steady theory with the stresses measured at our DEM walls (no fitting) has a solution for "
+               f"{len(ok_jr)} of {len(meas)} runs with {CHI_DEFAULT['label']} "
+               f"({', '.join(RUN_SHORT[k] for k in ok_jr) or 'none'}) and for {len(ok_pr)} with the printed form "
+               f"({', '.join(RUN_SHORT[k] for k in ok_pr) or 'none'}).")
+    for chi in (CHI_DEFAULT, CHI_PRINTED):
+        h = (A["hydro"].get(rs.hydro("full", chi["suffix"])) or {}).get("rescaling")
+        if h:
+            out.append(f"Hydro (full, {chi['label']}) against DEM: best time-rescaling factor s = {h['s']:.3g} "
+                       f"(rms nu misfit {fmt(h['rms_best'], 3)}; at s = 1: {fmt(h['rms_at_s1'], 3)}).")
+    if A.get("g_sensitivity"):
+        out.append("Radial distribution (Fig. 12): " + "; ".join(A["g_sensitivity"]) + ".")
     if A["mode"] == "quick":
         out.append("Quick mode: the DEM ran only to t = 30; none of these statements is about the paper's times.")
     return out
@@ -789,8 +958,11 @@ def parameters_text(S):
         f"DEM: one thread per run, t_end = {fmt(d.get('t_end'))}, profiles at t = {label_times(d.get('profile_times', []))}, "
         f"snapshots at t = {label_times(d.get('snapshot_times', []))}, steady window t = "
         f"{label_times(d.get('steady_window', []))}.",
-        "Steady theory: Section V with the paper's F, G (docs/steady.md); hydro: Section IV, phi = 0.20, Phi = 0.24, "
-        "h = 1, RK4 dt = 0.01 (CVODE if RK4 turns unstable), Johnson-Jackson walls with the pi/4 of eq. (8.4).",
+        "Steady theory: Section V with the paper's F, G (docs/steady.md); hydro: Section IV, "
+        f"phi = {PAPER['roughness']:g}, Phi = {PAPER['hardness']:g}, h = {PAPER['hydro_grid_spacing']:g}, RK4 dt = "
+        f"{PAPER['hydro_time_step']:g} (CVODE if RK4 turns unstable), Johnson-Jackson walls with the pi/4 of eq. (8.4). "
+        f"Closures (docs/kinetic.md): collisional dissipation {CHI_DEFAULT['label']} by default, every theory stage "
+        f"also with {CHI_PRINTED['label']}; radial distribution {rs.DEFAULT_G['label']} (the others in Fig. 12).",
     ]
 
 
@@ -832,6 +1004,27 @@ def render(A, S, figures, root, failures):
     for r in rows:
         md.append("| " + " | ".join(x.replace("|", "/") for x in r) + " |")
         h.append("<tr>" + "".join(f"<td>{html.escape(x)}</td>" for x in r) + "</tr>")
+    h.append("</table>")
+    md.append("")
+
+    drows = dissipation_rows(A)
+    title2 = "Theory against DEM with both forms of the collisional dissipation"
+    md.append(f"## {title2}\n")
+    h.append(f"<h2>{html.escape(title2)}</h2>")
+    intro2 = (f"Default: {CHI_DEFAULT['label']} (kinetic.dissipation = \"{CHI_DEFAULT['name']}\"), twice the formula "
+              f"printed in the paper's Section III; {CHI_PRINTED['label']} (\"{CHI_PRINTED['name']}\") redraws the "
+              "paper. Every theory stage ran with both (docs/kinetic.md derives the factor 2 and checks it against "
+              "our DEM's early cooling). The last column says how each number moves from the printed form to the "
+              "default (a ratio, or a difference for area fractions).")
+    md.append(intro2 + "\n")
+    h.append("<p>" + html.escape(intro2) + "</p>")
+    md.append(f"| quantity | {CHI_DEFAULT['name']} (default) | {CHI_PRINTED['name']} | change |")
+    md.append("|---|---|---|---|")
+    h.append(f"<table><tr><th>quantity</th><th>{html.escape(CHI_DEFAULT['name'])} (default)</th>"
+             f"<th>{html.escape(CHI_PRINTED['name'])}</th><th>change</th></tr>")
+    for r in drows:
+        md.append("| " + " | ".join(str(x).replace("|", "/") for x in r) + " |")
+        h.append("<tr>" + "".join(f"<td>{html.escape(str(x))}</td>" for x in r) + "</tr>")
     h.append("</table>")
     md.append("")
 
@@ -880,7 +1073,7 @@ def render(A, S, figures, root, failures):
              "code{font-size:11px}")
     page = ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>granshear reproduce</title>"
             f"<style>{style}</style></head><body>" + "\n".join(h) + "</body></html>")
-    return "\n".join(md), page, rows
+    return "\n".join(md), page, rows, drows
 
 
 def jsonable(x):
@@ -921,6 +1114,7 @@ def main(root):
         ("fig10_steady_tangential.png", lambda o: fig_steady(S, o, quick, A, "rot")),
         ("fig10b_steady_ebar085.png", lambda o: fig_steady(S, o, quick, A, "ebar085")),
         ("fig11_beta.png", lambda o: fig_beta(S, o, quick)),
+        ("fig12_radial_distribution.png", lambda o: fig_g_sensitivity(S, o, quick, A)),
     ]
     figures, failures = [], []
     for fname, fn in plan:
@@ -934,11 +1128,14 @@ def main(root):
                 path.unlink()
             failures.append((fname, f"{type(exc).__name__}: {exc}"))
             traceback.print_exc(file=sys.stderr)
-    md, page, rows = render(A, S, figures, root, failures)
+    md, page, rows, drows = render(A, S, figures, root, failures)
     (root / "report.md").write_text(md)
     (root / "report.html").write_text(page)
     summary = {"mode": A["mode"], "paper": PAPER, "table": [dict(zip(("quantity", "paper", "granshear", "note"), r))
                                                              for r in rows],
+               "defaults": {"dissipation": CHI_DEFAULT["name"], "radial_distribution": rs.DEFAULT_G["name"]},
+               "dissipation_table": [dict(zip(("quantity", CHI_DEFAULT["name"], CHI_PRINTED["name"], "change"), r))
+                                     for r in drows],
                "analysis": A, "figures": [f for f, _ in figures], "figure_failures": failures,
                "stages": {n: {"status": s.get("status"), "cached": s.get("cached"), "exit_code": s.get("exit_code")}
                           for n, s in S.manifest.get("stages", {}).items()},

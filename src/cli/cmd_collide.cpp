@@ -4,6 +4,7 @@
 #include "cli/registry.hpp"
 #include "collide/binary_collision.hpp"
 #include "core/io.hpp"
+#include "core/paper_values.hpp"
 #include "kinetic/yoon_jenkins.hpp"
 
 #include <cmath>
@@ -95,12 +96,12 @@ int run_collide(const CollideOptions& o) {
     j["e_wall_analytic"] = m.e_wall;
     j["e_wall_measured"] = e_wall;
     j["e_yoon_jenkins"] = kinetic::yoon_jenkins_restitution(e_meas, p.contact.mu);
-    j["e_yoon_jenkins_paper"] = kinetic::yoon_jenkins_restitution(0.85, p.contact.mu);
-    j["paper"] = {{"e_bar", 0.85},
-                  {"beta0", 0.769235},
-                  {"cot_gamma_c", 1.56734},
-                  {"slope", 1.12442},
-                  {"e", 0.798}};
+    j["e_yoon_jenkins_paper"] = kinetic::yoon_jenkins_restitution(paper::e_bar, p.contact.mu);
+    j["paper"] = {{"e_bar", paper::e_bar},
+                  {"beta0", paper::beta0},
+                  {"cot_gamma_c", paper::cot_gamma_c},
+                  {"slope", paper::walton_slope},
+                  {"e", paper::restitution}};
     core::write_json_atomic(out / "summary.json", j);
 
     if (!o.quiet) {
@@ -109,16 +110,16 @@ int run_collide(const CollideOptions& o) {
             std::printf("%-28s %12.6g %12.6g %12s\n", q, a, b,
                         std::isnan(c) ? "-" : fmt::format("{:.6g}", c).c_str());
         };
-        row("e_bar", m.e_bar, e_meas, 0.85);
+        row("e_bar", m.e_bar, e_meas, paper::e_bar);
         row("contact duration", m.contact_duration, head.duration, NAN);
-        row("beta_0 (sticking limit)", m.beta0, b0.beta[kb], 0.769235);
-        row("beta_0 (sticking, at speed)", m.beta0, b0_fast.beta[kb], 0.769235);
-        row("beta(5 deg) with mu", m.beta0, b0_mu.beta[kb], 0.769235);
-        row("cot gamma_c", m.cot_gamma_c, NAN, 1.56734);
-        row("Walton slope mu(1+e)A", m.walton_slope, NAN, 1.12442);
+        row("beta_0 (sticking limit)", m.beta0, b0.beta[kb], paper::beta0);
+        row("beta_0 (sticking, at speed)", m.beta0, b0_fast.beta[kb], paper::beta0);
+        row("beta(5 deg) with mu", m.beta0, b0_mu.beta[kb], paper::beta0);
+        row("cot gamma_c", m.cot_gamma_c, NAN, paper::cot_gamma_c);
+        row("Walton slope mu(1+e)A", m.walton_slope, NAN, paper::walton_slope);
         row("e wall (disk on wall disk)", m.e_wall, e_wall, NAN);
         row("e Yoon-Jenkins", kinetic::yoon_jenkins_restitution(m.e_bar, p.contact.mu),
-            kinetic::yoon_jenkins_restitution(e_meas, p.contact.mu), 0.798);
+            kinetic::yoon_jenkins_restitution(e_meas, p.contact.mu), paper::restitution);
         std::printf(
             "(measured values averaged over %d touch phases, bisector frame, impact speed %g)\n",
             o.phases, o.speed);

@@ -4,6 +4,7 @@
 #include "cli/registry.hpp"
 #include "core/bytes.hpp"
 #include "core/io.hpp"
+#include "core/paper_values.hpp"
 #include "core/units.hpp"
 #include "dem/simulation.hpp"
 #include "fields/block_average.hpp"
@@ -78,46 +79,18 @@ void write_snapshot(const fs::path& path, const dem::Simulation& sim) {
 
 // ---- coarse-grained fields, stresses and contact statistics (docs/fields.md) ----
 
-// The paper's reported values (Section II.B, fitted p and tau of Section V), for the summary.
-constexpr double kPaperContactFraction = 0.01014;
-constexpr double kPaperMultibodyFraction = 0.024;
-constexpr double kPaperTau = -0.0017;
-constexpr double kPaperPressureFrictionless = 0.1, kPaperPressureFrictional = 0.06;
+// The paper's reported values (Section II.B, fitted p and tau of Section V), for the summary
+// (data/paper_values.json).
+constexpr double kPaperContactFraction = paper::contact_fraction;
+constexpr double kPaperMultibodyFraction = paper::multibody_fraction;
+constexpr double kPaperTau = paper::shear_stress;
+constexpr double kPaperPressureFrictionless = paper::pressure_frictionless,
+                 kPaperPressureFrictional = paper::pressure_frictional;
 constexpr const char* kStressUnitNote =
     "P* = P / (rho_p U^2/4), rho_p = 4 m/(pi sigma^2), U = 2: rho_p U^2/4 = 4/pi in simulation "
     "units, so P* = (pi/4) P_sim (force per length)";
 
-struct FieldOptions {
-    bool enabled = true;
-    double sample_interval = 0.1; // 250 steps at dt = 4e-4
-    std::vector<double> times = {20, 60, 380};
-    double window = 2.0;
-    double steady_start = 0; // derived default: t_end / 2
-    int steady_blocks = 10;
-    double slab_width = 1.0, cell_size = 1.0;
-};
-
-FieldOptions field_options(core::Config& cfg, double t_end) {
-    FieldOptions f;
-    f.enabled = cfg.get_bool("fields.enabled", true);
-    f.sample_interval = cfg.get_double("fields.sample_interval", f.sample_interval);
-    if (!(f.sample_interval > 0)) cfg.fail("fields.sample_interval", "must be positive");
-    f.times = cfg.get_double_array("fields.times", f.times);
-    for (double t : f.times)
-        if (t < 0) cfg.fail("fields.times", "times must not be negative");
-    f.window = cfg.get_double("fields.window", f.window);
-    if (!(f.window >= 0)) cfg.fail("fields.window", "must not be negative");
-    f.steady_start = cfg.get_double("fields.steady_start", 0.5 * t_end);
-    if (!(f.steady_start >= 0)) cfg.fail("fields.steady_start", "must not be negative");
-    const auto blocks = cfg.get_int("fields.steady_blocks", f.steady_blocks);
-    if (blocks < 2 || blocks > 1000) cfg.fail("fields.steady_blocks", "must lie in [2, 1000]");
-    f.steady_blocks = static_cast<int>(blocks);
-    f.slab_width = cfg.get_double("fields.slab_width", f.slab_width);
-    if (!(f.slab_width > 0)) cfg.fail("fields.slab_width", "must be positive");
-    f.cell_size = cfg.get_double("fields.cell_size", f.cell_size);
-    if (!(f.cell_size > 0)) cfg.fail("fields.cell_size", "must be positive");
-    return f;
-}
+// FieldOptions and their parsing: dem_config.hpp (dem_run_control_from_config).
 
 // Profiles and 2D fields averaged over the window [t_begin, t_end] around `time`.
 struct ProfileWindow {
@@ -233,20 +206,13 @@ int run_dem(const DemOptions& o) {
             ? load_config(o.config, o.sets)
             : core::Config::parse(resume_config, (fs::path(o.resume) / "checkpoint.bin").string());
     auto params = dem_params_from_config(cfg);
-    const double t_end = cfg.get_double("run.t_end", 380.0);
-    if (!(t_end >= 0)) cfg.fail("run.t_end", "must not be negative");
-    const double energy_interval = cfg.get_double("output.energy_interval", 0.1);
-    if (!(energy_interval > 0)) cfg.fail("output.energy_interval", "must be positive");
-    auto snapshot_times = cfg.get_double_array("output.snapshot_times", {0, 20, 60, 380});
-    for (double t : snapshot_times)
-        if (t < 0) cfg.fail("output.snapshot_times", "times must not be negative");
-    const double checkpoint_interval = cfg.get_double("run.checkpoint_interval", 20.0);
-    if (!(checkpoint_interval >= 0))
-        cfg.fail("run.checkpoint_interval", "must not be negative (0: none)");
-    const double max_overlap = cfg.get_double("run.max_overlap", 0.1);
-    if (!(max_overlap > 0 && max_overlap < 1))
-        cfg.fail("run.max_overlap", "must lie in (0, 1) diameters");
-    const auto fopt = field_options(cfg, t_end);
+    // run control, every count range-checked (dem_config.hpp)
+    const auto rc =
+        dem_run_control_from_config(cfg, params.dt, params.system.box_lx, params.system.box_ly);
+    const double t_end = rc.t_end, energy_interval = rc.energy_interval;
+    const double checkpoint_interval = rc.checkpoint_interval, max_overlap = rc.max_overlap;
+    const auto& snapshot_times = rc.snapshot_times;
+    const auto& fopt = rc.fields;
     cfg.check_all_used_in(
         {"system", "particle", "contact", "wall", "init", "neighbor", "run", "output", "fields"});
 

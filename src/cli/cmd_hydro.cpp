@@ -168,7 +168,8 @@ int run_hydro_command(const HydroOptions& o) {
     const double nu_bar = cfg.get_double("system.area_fraction", paper::mean_area_fraction);
     const double h = cfg.get_double("hydro.grid_spacing", paper::hydro_grid_spacing);
     // 4 to 1e6 intervals (the state holds ~8 doubles per node)
-    const auto intervals = core::count_for(cfg, "hydro.grid_spacing", width, h, 4, 1'000'000);
+    const auto intervals =
+        core::count_for(cfg, "hydro.grid_spacing", width, h, 4, 1'000'000, "grid intervals");
     if (std::abs(static_cast<double>(intervals) * h - width) > 1e-9 * width)
         cfg.fail("hydro.grid_spacing",
                  fmt::format("must divide system.channel_width = {} into a whole number of "
@@ -198,12 +199,26 @@ int run_hydro_command(const HydroOptions& o) {
         cfg.fail(o.init_time ? "--init-time" : "hydro.init_time",
                  fmt::format("must be a finite time >= 0 (got {})", init_time));
     p.start_time = cfg.get_double("hydro.start_time", init_time);
-    if (!(p.start_time >= 0))
-        cfg.fail("hydro.start_time", fmt::format("must not be negative (got {})", p.start_time));
+    if (!(p.start_time >= 0 && p.start_time <= 1e10))
+        cfg.fail("hydro.start_time", fmt::format("must lie in [0, 1e10] (got {})", p.start_time));
     p.output_times = cfg.get_double_array("hydro.output_times", {20.0, 60.0, 380.0});
-    // Every output time a whole number of at most 1e12 RK4 steps from t = 0 (the run's step
-    // count cannot overflow), at most 1e5 of them (a profile file each).
-    (void)core::steps_for_times(cfg, "hydro.output_times", p.output_times, p.integrator.time_step);
+    // Output times: finite, >= 0, at most 1e10 time units, at most 1e5 of them (a profile file
+    // each); then the time step against the run: at most 1e12 RK4 steps to the last one.
+    if (p.output_times.size() > static_cast<std::size_t>(core::max_list_entries))
+        cfg.fail("hydro.output_times", fmt::format("{} times: at most {}", p.output_times.size(),
+                                                   core::max_list_entries));
+    double latest = p.start_time;
+    for (std::size_t i = 0; i < p.output_times.size(); ++i) {
+        const double t = p.output_times[i];
+        if (!(t >= 0 && t <= 1e10))
+            cfg.fail("hydro.output_times",
+                     fmt::format("entry {} is {}: times must lie in [0, 1e10]", i + 1, t));
+        latest = std::max(latest, t);
+    }
+    if (latest / p.integrator.time_step > static_cast<double>(core::max_step_count))
+        cfg.fail("hydro.time_step",
+                 fmt::format("{} gives {:.3g} steps to t = {}; at most {}", p.integrator.time_step,
+                             latest / p.integrator.time_step, latest, core::max_step_count));
     bool any_output = false;
     double t_last = p.start_time;
     for (double t : p.output_times) {

@@ -9,6 +9,7 @@
 // one (wall stresses, restitution coefficients) are read from that stage's summary.json.
 #include "cli/common.hpp"
 #include "cli/registry.hpp"
+#include "cli/reproduce_stages.hpp"
 #include "core/io.hpp"
 
 #include <algorithm>
@@ -170,21 +171,12 @@ Pipeline build_pipeline(const ReproduceOptions& o, const fs::path& stage_root) {
                          {"threads_per_run", 1},
                          {"arguments", join(dem_sets)}};
 
-    struct Run {
-        std::string key, config, label, collide, e_pointer;
-        bool paper_theory;
-    };
+    // The stage names, runs and variants: data/reproduce_stages.json (one list for this file,
+    // the report and the tests).
+    const auto L = stages::load_stage_list(source_dir() / "data" / "reproduce_stages.json");
     // e of the theory fed with our DEM's numbers: consistent with that run's contact law
     // (Yoon-Jenkins from the model e_bar with tangential forces, e_bar without), read from
-    // the collide stage of the same contact parameters.
-    const std::vector<Run> runs = {
-        {"rot", "paper.toml", "with tangential forces (paper eta_n, e_bar = 0.885)", "collide",
-         "/e_yoon_jenkins", true},
-        {"fric", "paper-frictionless.toml", "without tangential forces (paper eta_n)", "collide",
-         "/e_bar_analytic", true},
-        {"ebar085", "paper-ebar085.toml", "with tangential forces, stated e_bar = 0.85",
-         "collide_ebar085", "/e_yoon_jenkins", false},
-    };
+    // the collide stage of the same contact parameters (Run::collide, Run::e_pointer).
 
     auto add = [&](std::string name, std::string command, std::string description, fs::path config,
                    Args args = {}, std::vector<std::string> deps = {}) -> Stage& {
@@ -198,40 +190,50 @@ Pipeline build_pipeline(const ReproduceOptions& o, const fs::path& stage_root) {
         P.stages.push_back(std::move(s));
         return P.stages.back();
     };
-    add("collide", "collide", "binary collisions on the paper's contact parameters (Fig. 11)",
-        configs / "paper.toml");
-    add("collide_ebar085", "collide", "binary collisions with the stated e_bar = 0.85",
-        configs / "paper-ebar085.toml", {"--no-plot"});
-    for (const auto& r : runs)
-        add("dem_" + r.key, "dem", "DEM " + r.label, configs / r.config, dem_sets);
-    for (const auto& r : runs) {
-        const std::string dem = "dem_" + r.key;
-        const StageValue p_wall{dem, "summary.json", "/steady_stress/p_wall/mean"};
-        const StageValue tau_wall{dem, "summary.json", "/steady_stress/tau_wall/mean"};
-        const StageValue e_run{r.collide, "summary.json", r.e_pointer};
-        if (r.paper_theory)
-            add("steady_" + r.key + "_paper", "steady",
-                "steady theory with the paper's fitted p, tau and e (" + r.label + ")",
-                configs / r.config);
-        auto& fit =
-            add("steady_" + r.key + "_fit", "steady",
-                "steady theory, p and tau fitted to our DEM steady profile (" + r.label + ")",
-                configs / r.config, {"--fit", (fs::path(dir(dem)) / "steady_profile.csv").string()},
-                {dem, r.collide});
-        fit.dynamic = {{"--set kinetic.restitution=", e_run}};
-        // start at the measured wall stresses; if that fails, at the paper's values
-        fit.alternatives = {{"@start=measured"}, {}};
-        auto& meas = add("steady_" + r.key + "_measured", "steady",
-                         "steady theory, p and tau measured at our DEM walls (" + r.label + ")",
-                         configs / r.config, {}, {dem, r.collide});
-        meas.dynamic = {
-            {"--p", p_wall}, {"--tau", tau_wall}, {"--set kinetic.restitution=", e_run}};
-        auto& jj = add("steady_" + r.key + "_jj", "steady",
-                       "steady theory closed by the Johnson-Jackson wall conditions (phi = 0.20, "
-                       "Phi = 0.24; p, tau are outputs) (" +
-                           r.label + ")",
-                       configs / r.config, {"--wall-conditions"}, {r.collide});
-        jj.dynamic = {{"--set kinetic.restitution=", e_run}};
+    for (const auto& c : L.collide)
+        add(c.name, "collide", c.description, configs / c.config, c.args);
+    for (const auto& r : L.runs)
+        add(L.dem(r.key), "dem", "DEM " + r.label, configs / r.config, dem_sets);
+    // Every theory stage with each form of the collisional dissipation (issue 15): the default
+    // (Jenkins-Richman) without a suffix, the printed one with its suffix.
+    for (const auto& chi : L.dissipation) {
+        const Args chi_set = {"--set", "kinetic.dissipation=" + chi.name};
+        const std::string chi_note = " [" + chi.label + "]";
+        for (const auto& r : L.runs) {
+            const std::string dem = L.dem(r.key);
+            const StageValue p_wall{dem, "summary.json", "/steady_stress/p_wall/mean"};
+            const StageValue tau_wall{dem, "summary.json", "/steady_stress/tau_wall/mean"};
+            const StageValue e_run{r.collide, "summary.json", r.e_pointer};
+            if (r.paper_theory)
+                add(L.steady(r.key, "paper", chi.suffix), "steady",
+                    "steady theory with the paper's fitted p, tau and e (" + r.label + ")" +
+                        chi_note,
+                    configs / r.config, chi_set);
+            Args fit_args = chi_set;
+            fit_args.insert(fit_args.end(),
+                            {"--fit", (fs::path(dir(dem)) / "steady_profile.csv").string()});
+            auto& fit = add(L.steady(r.key, "fit", chi.suffix), "steady",
+                            "steady theory, p and tau fitted to our DEM steady profile (" +
+                                r.label + ")" + chi_note,
+                            configs / r.config, fit_args, {dem, r.collide});
+            fit.dynamic = {{"--set kinetic.restitution=", e_run}};
+            // start at the measured wall stresses; if that fails, at the paper's values
+            fit.alternatives = {{"@start=measured"}, {}};
+            auto& meas = add(L.steady(r.key, "measured", chi.suffix), "steady",
+                             "steady theory, p and tau measured at our DEM walls (" + r.label +
+                                 ")" + chi_note,
+                             configs / r.config, chi_set, {dem, r.collide});
+            meas.dynamic = {
+                {"--p", p_wall}, {"--tau", tau_wall}, {"--set kinetic.restitution=", e_run}};
+            Args jj_args = chi_set;
+            jj_args.push_back("--wall-conditions");
+            auto& jj = add(L.steady(r.key, "jj", chi.suffix), "steady",
+                           "steady theory closed by the Johnson-Jackson wall conditions (the "
+                           "paper's phi, Phi; p, tau are outputs) (" +
+                               r.label + ")" + chi_note,
+                           configs / r.config, jj_args, {r.collide});
+            jj.dynamic = {{"--set kinetic.restitution=", e_run}};
+        }
     }
 
     // Hydro from the fit of our DEM at t = 20, output on a grid of times t = 20 + s (t_D - 20)
@@ -252,18 +254,47 @@ Pipeline build_pipeline(const ReproduceOptions& o, const fs::path& stage_root) {
                            {"rescale_targets", dem_targets},
                            {"rescale_grid", s_grid},
                            {"init_time", 20}};
-    for (const std::string model : {"full", "simplified"}) {
-        auto& h = add("hydro_" + model, "hydro",
-                      "hydrodynamics (" + model +
-                          " model) from the fit of our DEM (with tangential forces) at t = 20",
-                      configs / "paper.toml",
-                      {"--model", model, "--init-dem", dir("dem_rot"), "--set",
-                       "hydro.output_times=" + list_text(ht)},
-                      {"dem_rot", "collide"});
-        h.dynamic = {
-            {"--set kinetic.restitution=", {"collide", "summary.json", "/e_yoon_jenkins"}}};
+    const auto* hydro_run = &L.runs.front();
+    for (const auto& r : L.runs)
+        if (r.key == L.hydro_run) hydro_run = &r;
+    const std::string hydro_dem = L.dem(hydro_run->key);
+    auto add_hydro = [&](const std::string& model, const stages::Variant& chi,
+                         const stages::Variant& g) {
+        auto& h =
+            add(L.hydro(model, chi.suffix, g.suffix), "hydro",
+                "hydrodynamics (" + model + " model) from the fit of our DEM (" + hydro_run->label +
+                    ") at t = 20 [" + chi.label + ", " + g.label + "]",
+                configs / hydro_run->config,
+                {"--model", model, "--init-dem", dir(hydro_dem), "--set",
+                 "hydro.output_times=" + list_text(ht), "--set", "kinetic.dissipation=" + chi.name,
+                 "--set", "kinetic.radial_distribution=" + g.name},
+                {hydro_dem, hydro_run->collide});
+        h.dynamic = {{"--set kinetic.restitution=",
+                      {hydro_run->collide, "summary.json", hydro_run->e_pointer}}};
         h.alternatives = {{"--integrator", "rk4"}, {"--integrator", "cvode"}};
+    };
+    const auto& g_default = L.radial_distribution.front();
+    for (const auto& chi : L.dissipation)
+        for (const auto& model : L.hydro_models)
+            add_hydro(model, chi, g_default);
+
+    // How much the paper's steady profile and the hydro at t = 380 move with each radial
+    // distribution (issue 15; default dissipation): figure fig12 of the report.
+    const auto& chi_default = L.dissipation.front();
+    for (std::size_t k = 1; k < L.radial_distribution.size(); ++k) {
+        const auto& g = L.radial_distribution[k];
+        const Args g_set = {"--set", "kinetic.dissipation=" + chi_default.name, "--set",
+                            "kinetic.radial_distribution=" + g.name};
+        for (const auto& r : L.runs)
+            if (r.key == L.g_steady_run)
+                add(L.steady(r.key, L.g_steady_variant, chi_default.suffix, g.suffix), "steady",
+                    "steady theory with the paper's fitted p, tau and e (" + r.label + ") [" +
+                        g.label + " g]",
+                    configs / r.config, g_set);
+        add_hydro(L.g_hydro_model, chi_default, g);
     }
+    P.settings["dissipation_default"] = chi_default.name;
+    P.settings["radial_distribution_default"] = g_default.name;
     return P;
 }
 

@@ -80,4 +80,57 @@ dem::DemParams dem_params_from_config(core::Config& cfg) {
     return p;
 }
 
+DemRunControl dem_run_control_from_config(core::Config& cfg, double dt, double box_lx,
+                                          double box_ly) {
+    DemRunControl r;
+    r.t_end = cfg.get_double("run.t_end", r.t_end);
+    r.steps_total = core::steps_for(cfg, "run.t_end", r.t_end, dt);
+    r.energy_interval = cfg.get_double("output.energy_interval", r.energy_interval);
+    r.energy_every = core::steps_for(cfg, "output.energy_interval", r.energy_interval, dt, 1);
+    r.snapshot_times = cfg.get_double_array("output.snapshot_times", r.snapshot_times);
+    r.snapshot_steps = core::steps_for_times(cfg, "output.snapshot_times", r.snapshot_times, dt);
+    r.checkpoint_interval = cfg.get_double("run.checkpoint_interval", r.checkpoint_interval);
+    if (r.checkpoint_interval != 0)
+        r.checkpoint_every =
+            core::steps_for(cfg, "run.checkpoint_interval", r.checkpoint_interval, dt, 1);
+    r.max_overlap = cfg.get_double("run.max_overlap", r.max_overlap);
+    if (!(r.max_overlap > 0 && r.max_overlap < 1))
+        cfg.fail("run.max_overlap", "must lie in (0, 1) diameters");
+
+    auto& f = r.fields;
+    f.enabled = cfg.get_bool("fields.enabled", true);
+    f.sample_interval = cfg.get_double("fields.sample_interval", f.sample_interval);
+    f.sample_every = core::steps_for(cfg, "fields.sample_interval", f.sample_interval, dt, 1);
+    f.times = cfg.get_double_array("fields.times", f.times);
+    (void)core::steps_for_times(cfg, "fields.times", f.times, dt);
+    f.window = cfg.get_double("fields.window", f.window);
+    if (!(f.window >= 0)) cfg.fail("fields.window", "must not be negative");
+    (void)core::steps_for(cfg, "fields.window", f.window, dt);
+    f.steady_start = cfg.get_double("fields.steady_start", 0.5 * r.t_end);
+    if (!(f.steady_start >= 0)) cfg.fail("fields.steady_start", "must not be negative");
+    (void)core::steps_for(cfg, "fields.steady_start", f.steady_start, dt);
+    f.steady_blocks =
+        static_cast<int>(core::get_count(cfg, "fields.steady_blocks", f.steady_blocks, 2, 1000));
+    // The coarse-graining grids: slabs across the channel, square cells of the 2D maps (the
+    // grids use at least one; a size beyond the box gives one).
+    constexpr std::int64_t max_slabs = 1'000'000, max_cells = 1'000'000;
+    f.slab_width = cfg.get_double("fields.slab_width", f.slab_width);
+    f.slabs =
+        std::max<std::int64_t>(1, core::count_for(cfg, "fields.slab_width", box_ly, f.slab_width, 0,
+                                                  max_slabs, "slabs across the box"));
+    f.cell_size = cfg.get_double("fields.cell_size", f.cell_size);
+    const auto nx =
+        std::max<std::int64_t>(1, core::count_for(cfg, "fields.cell_size", box_lx, f.cell_size, 0,
+                                                  max_cells, "cells along x"));
+    const auto ny =
+        std::max<std::int64_t>(1, core::count_for(cfg, "fields.cell_size", box_ly, f.cell_size, 0,
+                                                  max_cells, "cells along y"));
+    if (nx * ny > max_cells)
+        cfg.fail("fields.cell_size",
+                 fmt::format("{} gives {} x {} = {} cells of the 2D field maps; at most {}",
+                             f.cell_size, nx, ny, nx * ny, max_cells));
+    f.cells = nx * ny;
+    return r;
+}
+
 } // namespace gs::cli

@@ -302,14 +302,15 @@ std::vector<std::int64_t> steps_for_times(const Config& c, std::string_view key,
 }
 
 std::int64_t count_for(const Config& c, std::string_view key, double length, double size,
-                       std::int64_t lo, std::int64_t hi) {
+                       std::int64_t lo, std::int64_t hi, std::string_view what) {
     if (!(size > 0) || !std::isfinite(size))
         c.fail(key, fmt::format("must be a positive length (got {})", size));
     const double n = std::round(length / size);
     if (!(n >= static_cast<double>(lo) && n <= static_cast<double>(hi)))
-        c.fail(key, fmt::format("{} divides the length {} into {:.4g} parts; it must give "
-                                "between {} and {}",
-                                size, length, n, lo, hi));
+        c.fail(key,
+               fmt::format("{} divides the length {} into {:.4g} {}; {}", size, length, n, what,
+                           lo > 0 ? fmt::format("there must be {} to {}", lo, hi)
+                                  : fmt::format("at most {}", hi)));
     return static_cast<std::int64_t>(n);
 }
 

@@ -84,9 +84,9 @@ std::vector<std::int64_t> steps_for_times(const Config& c, std::string_view key,
                                           const std::vector<double>& times, double dt,
                                           std::int64_t max_steps = max_step_count);
 // round(length / size) for a size given by `key` (slabs, cells, grid intervals): size finite
-// and > 0, the count in [lo, hi].
+// and > 0, the count in [lo, hi].  `what` names the counted things in the message.
 std::int64_t count_for(const Config& c, std::string_view key, double length, double size,
-                       std::int64_t lo, std::int64_t hi);
+                       std::int64_t lo, std::int64_t hi, std::string_view what);
 
 // FNV-1a 64-bit hash as 16 hex digits (stable across runs and machines).
 std::string hash_hex(std::string_view text);

@@ -154,3 +154,86 @@ TEST_F(BadInput, AnotherConfigurationsOutputIsNotOverwritten) {
     EXPECT_EQ(fs::last_write_time(dir / "keep" / "summary.json"), before);
     EXPECT_EQ(run("dem " + kPaper + o + " --set contact.mu=0.3 --force").code, 0);
 }
+
+// Numbers that become counts (issue 15): steps, output and sample intervals, output times, the
+// slabs and cells of the coarse-graining grids, steady grid points, hydro grid and time step,
+// collide angles and phases.  Each must stop with exit 2, name the key (or option) and write
+// nothing: no overflow into 0 steps, no allocation of 1e300 slabs.  Also the keys the
+// Johnson-Jackson closure replaced and the closure names.
+TEST_F(BadInput, EveryCountIsRangeCheckedBeforeAnythingIsWritten) {
+    struct Case {
+        std::string command, set, expect;
+    };
+    const std::string big = "99999999999999999999"; // not a 64-bit integer
+    std::vector<Case> cases;
+    auto both = [&](const std::string& cmd, const std::string& key,
+                    const std::vector<std::string>& values) {
+        for (const auto& v : values)
+            cases.push_back({cmd, "--set " + key + "=" + v, key});
+    };
+    const std::vector<std::string> bad_times = {"1e300",       "-1",  "nan",  "inf", "-inf",
+                                                "\\\"ten\\\"", "[1]", "true", big};
+    const std::vector<std::string> bad_intervals = {"1e300", "-1",   "nan",       "inf",
+                                                    "0",     "1e-9", "\\\"a\\\"", "[0.1]"};
+    both("dem", "run.t_end", bad_times);
+    both("dem", "output.energy_interval", bad_intervals);
+    both("dem", "run.checkpoint_interval", {"1e300", "-1", "nan", "1e-9", "\\\"x\\\""});
+    both("dem", "fields.sample_interval", bad_intervals);
+    both("dem", "fields.window", {"1e300", "-1", "inf", "\\\"w\\\""});
+    both("dem", "fields.steady_start", {"1e300", "-1", "nan"});
+    both("dem", "fields.steady_blocks", {"0", "1", "1001", "1e300", "2.5", big, "-3"});
+    both("dem", "fields.slab_width", {"0", "-1", "1e-9", "nan", "inf", "\\\"s\\\""});
+    both("dem", "fields.cell_size", {"0", "-1", "1e-4", "nan", "inf"});
+    for (const std::string key : {"output.snapshot_times", "fields.times"})
+        both("dem", key,
+             {"[1,1e300]", "[-1]", "[1,nan]", "[1,inf]", "[1,\\\"a\\\"]", "[[1]]", "1",
+              "\\\"t\\\""});
+    both("steady", "steady.grid_points", {"0", "10", "1e300", "2.5", big, "-1", "20000000"});
+    both("steady", "system.area_fraction", {"0", "-0.1", "0.82", "nan"});
+    both("steady", "steady.pressure", {"nan", "inf"});
+    both("hydro", "hydro.grid_spacing", {"0", "-1", "1e-9", "1e300", "7", "nan", "100"});
+    both("hydro", "hydro.time_step", {"0", "-1", "1e-300", "nan"});
+    both("hydro", "hydro.output_times", {"[20,1e300]", "[20,-1]", "[20,nan]", "[]", "[1,2]", "5"});
+    both("hydro", "hydro.report_interval", {"0", "-1", "1e-12", "nan"});
+    both("hydro", "hydro.fit_even_degree", {"3", "-2", "1e300", "22", big});
+    both("hydro", "hydro.fit_odd_degree", {"2", "0", "23", big});
+    both("hydro", "hydro.init_time", {"-5", "nan"});
+    both("hydro", "hydro.start_time", {"-5", "1e300"});
+    for (const std::string cmd : {"steady", "hydro"}) {
+        both(cmd, "kinetic.restitution", {"1.5", "-0.1", "nan", "\\\"e\\\""});
+        both(cmd, "kinetic.dissipation", {"half", "1", "\\\"Printed\\\""});
+        both(cmd, "kinetic.radial_distribution", {"carnahan", "0", "\\\"\\\""});
+        both(cmd, "johnson_jackson.roughness", {"-1", "nan", "\\\"r\\\""});
+        both(cmd, "johnson_jackson.hardness", {"-1", "inf"});
+        both(cmd, "johnson_jackson.prefactor", {"0", "-1"});
+        // the keys the one Johnson-Jackson closure replaced: refused, naming the new key
+        for (const std::string old : {"roughness", "hardness"})
+            cases.push_back({cmd, "--set " + cmd + "." + old + "=0.2", "johnson_jackson." + old});
+    }
+    cases.push_back({"hydro", "--set hydro.wall_prefactor=1", "johnson_jackson.prefactor"});
+    // command-line options that are counts
+    for (const std::string& v :
+         std::vector<std::string>{"1", "0", "-5", "20000", big, "1e300", "nan"})
+        cases.push_back({"collide", "--angles " + v, "--angles"});
+    for (const std::string& v : std::vector<std::string>{"0", "1001", big, "x"})
+        cases.push_back({"collide", "--phases " + v, "--phases"});
+    for (const std::string v : {"0", "-1", "nan", "inf"})
+        cases.push_back({"collide", "--speed " + v, "--speed"});
+    for (const std::string& v : std::vector<std::string>{"3", "0", big})
+        cases.push_back({"steady", "--points " + v, "--points"});
+    int n = 0;
+    for (const auto& c : cases) {
+        const fs::path out = dir / ("count" + std::to_string(n++));
+        const auto r =
+            run(c.command + " " + kPaper + " " + c.set + " --out " + out.string() + " -q");
+        const std::string where = c.command + " " + c.set + "\n" + r.output.substr(0, 1500);
+        EXPECT_EQ(r.code, 2) << where;
+        EXPECT_NE(r.output.find(c.expect), std::string::npos) << where;
+        EXPECT_EQ(r.output.find("internal error"), std::string::npos) << where;
+        // nothing written: the output directory was not even created
+        EXPECT_FALSE(fs::exists(out)) << where;
+    }
+    EXPECT_GE(n, 150);
+    std::printf("bad-input count table: %d cases, each exit 2 naming its key, nothing written\n",
+                n);
+}
