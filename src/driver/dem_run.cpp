@@ -1,0 +1,271 @@
+#include "driver/dem_run.hpp"
+
+#include "core/bytes.hpp"
+#include "core/config.hpp"
+#include "core/io.hpp"
+#include "core/units.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace gs::driver {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+constexpr char kRunMagic[8] = {'G', 'S', 'H', 'R', 'U', 'N', '0', '\0'};
+constexpr std::uint32_t kRunCheckpointVersion = 3;
+constexpr std::int64_t kChunk = 2500; // steps between two looks at stop()
+
+std::vector<std::uint8_t> read_run_checkpoint(const fs::path& dir) {
+    const fs::path ck = dir / "checkpoint.bin";
+    std::ifstream in(ck, std::ios::binary);
+    if (!in) throw std::invalid_argument(fmt::format("{}: cannot open checkpoint", ck.string()));
+    const std::vector<std::uint8_t> bytes(std::istreambuf_iterator<char>(in), {});
+    try {
+        return core::unframe_blob(kRunMagic, kRunCheckpointVersion, bytes, "run checkpoint");
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(fmt::format("{}: {}", ck.string(), e.what()));
+    }
+}
+
+std::vector<std::int64_t> due_snapshots(const DemRunControl& rc) {
+    std::vector<std::int64_t> s;
+    for (auto st : rc.snapshot_steps)
+        if (st <= rc.steps_total) s.push_back(st);
+    std::sort(s.begin(), s.end());
+    return s;
+}
+} // namespace
+
+DemRun::DemRun(std::string config_text, const dem::DemParams& params, const DemRunControl& rc,
+               fs::path out)
+    : config_text_(std::move(config_text)), params_(params), rc_(rc), out_(std::move(out)) {
+    sim_ = std::make_unique<dem::Simulation>(params_);
+    observer_ = std::make_unique<RunObserver>(*sim_, rc_, out_);
+    snapshot_steps_ = due_snapshots(rc_);
+    observer_->start(*sim_);
+    while (next_snap_ < snapshot_steps_.size() && snapshot_steps_[next_snap_] == 0) {
+        write_snapshot(0);
+        ++next_snap_;
+    }
+}
+
+std::string DemRun::checkpointed_config(const fs::path& dir) {
+    const auto payload = read_run_checkpoint(dir);
+    core::ByteReader r(payload.data(), payload.size());
+    std::string text;
+    try {
+        r.str(text);
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(
+            fmt::format("{}: {}", (dir / "checkpoint.bin").string(), e.what()));
+    }
+    return text;
+}
+
+std::unique_ptr<DemRun> DemRun::resume(const fs::path& dir, const dem::DemParams& params,
+                                       const DemRunControl& rc) {
+    const auto payload = read_run_checkpoint(dir);
+    std::unique_ptr<DemRun> run(new DemRun());
+    run->params_ = params;
+    run->rc_ = rc;
+    run->out_ = dir;
+    try {
+        core::ByteReader r(payload.data(), payload.size());
+        r.str(run->config_text_);
+        std::uint64_t offsets[RunObserver::kCsvFiles];
+        for (auto& v : offsets)
+            r.pod(v);
+        std::vector<std::uint8_t> blob;
+        r.vec(blob);
+        run->sim_ =
+            std::make_unique<dem::Simulation>(dem::Simulation::from_checkpoint(params, blob));
+        std::uint64_t ns;
+        r.pod(ns);
+        run->next_snap_ = static_cast<std::size_t>(ns);
+        r.pod(run->advance_seconds_);
+        run->observer_ = std::make_unique<RunObserver>(*run->sim_, rc, dir, offsets);
+        run->observer_->load(r);
+        if (!r.done()) throw std::invalid_argument("run checkpoint has trailing data");
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(
+            fmt::format("{}: {}", (dir / "checkpoint.bin").string(), e.what()));
+    }
+    run->snapshot_steps_ = due_snapshots(rc);
+    return run;
+}
+
+void DemRun::write_snapshot(double t) {
+    const fs::path path = out_ / "snapshots" / fmt::format("t={:g}.csv", t);
+    core::CsvWriter w(path, {"id", "x", "y", "vx", "vy", "omega"});
+    const auto& ids = sim_->ids();
+    if (sim_->boundary_kind() == dem::BoundaryKind::walls) {
+        const auto& s = sim_->particles();
+        const double lx = sim_->box().lx;
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            double x = std::fmod(s.x[i], lx);
+            if (x < 0) x += lx;
+            w.row({static_cast<double>(ids[i]), x, s.y[i], s.vx[i], s.vy[i], s.omega[i]});
+        }
+    } else { // (every disk in the box: its image under Lees-Edwards)
+        const auto s = sim_->state_in_box();
+        for (std::size_t i = 0; i < s.size(); ++i)
+            w.row({static_cast<double>(ids[i]), s.x[i], s.y[i], s.vx[i], s.vy[i], s.omega[i]});
+    }
+    w.close();
+}
+
+void DemRun::write_checkpoint() {
+    core::ByteWriter w;
+    w.str(config_text_);
+    for (auto off : observer_->flush_offsets())
+        w.pod(off);
+    w.vec(sim_->checkpoint());
+    w.pod(static_cast<std::uint64_t>(next_snap_));
+    w.pod(advance_seconds_);
+    observer_->save(w);
+    core::write_file_atomic(out_ / "checkpoint.bin", [&] {
+        const auto blob = core::frame_blob(kRunMagic, kRunCheckpointVersion, w.out);
+        return std::string(blob.begin(), blob.end());
+    }());
+}
+
+DemRun::Outcome DemRun::run(const std::function<bool()>& stop,
+                            const std::function<void(double, double)>& progress,
+                            double interrupt_at) {
+    return advance_to(rc_.steps_total, stop, progress, interrupt_at);
+}
+
+DemRun::Outcome DemRun::run_until(double t, const std::function<bool()>& stop,
+                                  const std::function<void(double, double)>& progress) {
+    const auto target = std::min<std::int64_t>(rc_.steps_total, std::llround(t / params_.dt));
+    return advance_to(target, stop, progress, -1);
+}
+
+DemRun::Outcome DemRun::advance_to(std::int64_t target_step, const std::function<bool()>& stop,
+                                   const std::function<void(double, double)>& progress,
+                                   double interrupt_at) {
+    auto& sim = *sim_;
+    const std::int64_t steps_total = rc_.steps_total;
+    const auto clock0 = Clock::now();
+    const std::int64_t energy_every = rc_.energy_every, sample_every = rc_.fields.sample_every;
+    const std::int64_t checkpoint_every = rc_.checkpoint_every;
+    const double dt = params_.dt;
+    while (sim.step_count() < target_step) {
+        const std::int64_t step = sim.step_count();
+        std::int64_t target = std::min(target_step, (step / energy_every + 1) * energy_every);
+        if (next_snap_ < snapshot_steps_.size())
+            target = std::min(target, snapshot_steps_[next_snap_]);
+        if (rc_.fields.enabled) target = std::min(target, (step / sample_every + 1) * sample_every);
+        if (checkpoint_every > 0)
+            target = std::min(target, (step / checkpoint_every + 1) * checkpoint_every);
+        // Short chunks so that a stop request is answered quickly.
+        target = std::min(target, step + kChunk);
+        if (interrupt_at >= 0) {
+            const auto is = static_cast<std::int64_t>(std::llround(interrupt_at / dt));
+            if (is > step) target = std::min(target, is);
+        }
+        const auto a0 = Clock::now();
+        sim.advance(target - step);
+        advance_seconds_ += std::chrono::duration<double>(Clock::now() - a0).count();
+        const std::int64_t now = sim.step_count();
+        if (observer_->sample_due(now)) observer_->sample(sim);
+        if (observer_->output_due(now)) {
+            observer_->output(sim);
+            // Blow-up check: stop with the outputs so far and the last checkpoint kept.
+            problem_ = sim.health_problem(rc_.max_overlap);
+            sim.clear_max_overlap();
+            if (!problem_.empty()) {
+                observer_->commit();
+                return Outcome::blew_up;
+            }
+        }
+        while (next_snap_ < snapshot_steps_.size() && snapshot_steps_[next_snap_] == now) {
+            write_snapshot(sim.time());
+            ++next_snap_;
+        }
+        const bool interrupted =
+            (interrupt_at >= 0 && sim.time() >= interrupt_at - 0.5 * dt) || (stop && stop());
+        if (interrupted) {
+            write_checkpoint();
+            return Outcome::interrupted;
+        }
+        if (checkpoint_every > 0 && now % checkpoint_every == 0 && now < steps_total) {
+            write_checkpoint();
+            observer_->commit(); // publish the partial results as well
+        }
+        if (progress) progress(sim.time(), rc_.t_end);
+    }
+    wall_seconds_ += std::chrono::duration<double>(Clock::now() - clock0).count();
+    return sim.step_count() >= steps_total ? Outcome::finished : Outcome::paused;
+}
+
+json DemRun::summary() const {
+    const auto& sim = *sim_;
+    const auto& p = params_;
+    const auto ke = sim.kinetic_energy();
+    const auto en = sim.energetics();
+    json j = observer_->summary(sim);
+    j["command"] = "dem";
+    j["boundary"] = dem::to_string(p.system.boundary);
+    j["n_particles"] = p.system.n_particles;
+    j["box_lx"] = p.system.box_lx;
+    j["box_ly"] = p.system.box_ly;
+    j["steps"] = sim.step_count();
+    j["sim_time"] = sim.time();
+    j["dt"] = p.dt;
+    j["wall_seconds"] = wall_seconds_;
+    j["advance_seconds"] = advance_seconds_;
+    const double ps =
+        static_cast<double>(sim.step_count()) * static_cast<double>(p.system.n_particles);
+    j["ns_per_particle_step"] = ps > 0 ? 1e9 * advance_seconds_ / ps : 0.0;
+    j["threads"] = p.threads;
+    j["threads_used"] = sim.threads_used(); // 1 below run.parallel_min_particles
+    j["free_flight"] = p.lazy_free_flight ? "lazy" : "sweep";
+    // Fraction of the particle-steps integrated step by step (lazy); the rest were free.
+    j["integrated_fraction"] = p.lazy_free_flight && ps > 0
+                                   ? static_cast<double>(sim.integrated_particle_steps()) / ps
+                                   : 1.0;
+    j["seed"] = p.seed;
+    j["rebuilds"] = sim.rebuilds();
+    j["final_energy"] = ke.total();
+    j["final_energy_paper_units"] = ke.total() / units::energy_unit_paper;
+    j["final_energy_translational"] = ke.translational;
+    j["final_energy_rotational"] = ke.rotational;
+    j["wall_disks"] = sim.wall_disk_count();
+    j["wall_disk_spacing"] = sim.wall_disk_spacing();
+    j["e_bar_model"] = dem::restitution_normal(p.contact, 2.0);
+    j["eta_n"] = p.contact.eta_n;
+    j["contact_duration"] = dem::contact_duration(p.contact, 2.0);
+    j["energy_budget"] = {{"wall_work_bottom", en.wall_work[0]},
+                          {"wall_work_top", en.wall_work[1]},
+                          {"boundary_work", en.boundary_work},
+                          {"dissipated_normal", en.dissipated_normal},
+                          {"dissipated_tangential", en.dissipated_tangential},
+                          {"dissipated_sliding", en.dissipated_sliding}};
+    if (p.system.boundary == dem::BoundaryKind::lees_edwards) {
+        j["shear_rate"] = p.system.shear_rate;
+        j["image_offset"] = sim.image_offset();
+    }
+    j["config_hash"] = core::hash_hex(config_text_);
+    j["version"] = GRANSHEAR_VERSION;
+    return j;
+}
+
+void DemRun::finish() {
+    observer_->finish(*sim_);
+    core::write_json_atomic(out_ / "summary.json", summary());
+    std::error_code ec;
+    fs::remove(out_ / "checkpoint.bin", ec); // the run is complete: nothing to resume
+}
+
+} // namespace gs::driver

@@ -1,0 +1,601 @@
+#include "driver/observer.hpp"
+
+#include "core/paper_values.hpp"
+#include "core/units.hpp"
+#include "fields/block_average.hpp"
+#include "fields/contact_statistics.hpp"
+#include "fields/stress.hpp"
+#include "kinetic/homogeneous_states.hpp"
+#include "kinetic/yoon_jenkins.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace gs::driver {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+constexpr const char* kStressUnitNote =
+    "P* = P / (rho_p U^2/4), rho_p = 4 m/(pi sigma^2), U = 2: rho_p U^2/4 = 4/pi in simulation "
+    "units, so P* = (pi/4) P_sim (force per length)";
+
+std::string time_label(double t) {
+    return fmt::format("{:g}", t);
+}
+
+void add_wall_sums(dem::WallSums& a, const dem::WallSums& b) {
+    a.steps += b.steps;
+    for (int s = 0; s < 2; ++s) {
+        a.fx[s] += b.fx[s];
+        a.fy[s] += b.fy[s];
+        a.power[s] += b.power[s];
+    }
+}
+
+std::vector<std::string> profile_columns() {
+    return {"y",
+            "nu",
+            "u_x",
+            "u_y",
+            "theta",
+            "P_xx",
+            "P_xy",
+            "P_yy",
+            "counts",
+            "P_xx_kinetic",
+            "P_xy_kinetic",
+            "P_yy_kinetic",
+            "P_xy_antisymmetric"};
+}
+
+// Profiles in the paper's units: y from the channel centre (sigma), u in U/2, theta, P*.
+void write_profile(const fs::path& path, const fields::SlabProfile& pr) {
+    core::CsvWriter w(path, profile_columns());
+    auto ps = [](double v) { return fields::to_paper_stress(v); };
+    for (std::size_t k = 0; k < pr.y.size(); ++k)
+        w.row({pr.y[k], pr.nu[k], pr.u_x[k], pr.u_y[k], pr.theta[k], ps(pr.P_xx[k]), ps(pr.P_xy[k]),
+               ps(pr.P_yy[k]), pr.counts[k], ps(pr.P_xx_kinetic[k]), ps(pr.P_xy_kinetic[k]),
+               ps(pr.P_yy_kinetic[k]), ps(pr.P_xy_antisymmetric[k])});
+    w.close();
+}
+
+void write_cell_fields(const fs::path& path, const fields::CellFields& f) {
+    core::CsvWriter w(path, {"x", "y", "nu", "u_x", "u_y", "theta", "counts"});
+    for (std::size_t c = 0; c < f.x.size(); ++c)
+        w.row({f.x[c], f.y[c], f.nu[c], f.u_x[c], f.u_y[c], f.theta[c], f.counts[c]});
+    w.close();
+}
+
+json estimate_json(const fields::BlockEstimate& e, double scale = 1.0) {
+    auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+    return {{"mean", num(e.mean * scale)},
+            {"standard_error", num(e.standard_error * scale)},
+            {"blocks", e.blocks}};
+}
+
+json number(double v) {
+    return std::isfinite(v) ? json(v) : json(nullptr);
+}
+
+// The steady-state profile: pooled over the blocks, errors from the spread of the blocks.
+void write_steady_profile(const fs::path& path,
+                          const std::vector<fields::SlabProfileAccumulator>& blocks) {
+    fields::SlabProfileAccumulator all = blocks.front();
+    for (std::size_t b = 1; b < blocks.size(); ++b)
+        all += blocks[b];
+    const auto pr = all.profile();
+    std::vector<fields::SlabProfile> bp;
+    for (const auto& b : blocks)
+        if (b.samples() > 0) bp.push_back(b.profile());
+    auto se = [&](auto member) {
+        std::vector<std::vector<double>> v;
+        for (const auto& p : bp)
+            v.push_back(p.*member);
+        return fields::standard_error_over_blocks(v);
+    };
+    using P = fields::SlabProfile;
+    const auto e_nu = se(&P::nu), e_ux = se(&P::u_x), e_uy = se(&P::u_y), e_th = se(&P::theta);
+    const auto e_xx = se(&P::P_xx), e_xy = se(&P::P_xy), e_yy = se(&P::P_yy);
+    core::CsvWriter w(path, {"y", "nu", "nu_err", "u_x", "u_x_err", "u_y", "u_y_err", "theta",
+                             "theta_err", "P_xx", "P_xx_err", "P_xy", "P_xy_err", "P_yy",
+                             "P_yy_err", "counts", "P_xy_kinetic", "P_xy_antisymmetric"});
+    auto ps = [](double v) { return fields::to_paper_stress(v); };
+    for (std::size_t k = 0; k < pr.y.size(); ++k)
+        w.row({pr.y[k], pr.nu[k], e_nu[k], pr.u_x[k], e_ux[k], pr.u_y[k], e_uy[k], pr.theta[k],
+               e_th[k], ps(pr.P_xx[k]), ps(e_xx[k]), ps(pr.P_xy[k]), ps(e_xy[k]), ps(pr.P_yy[k]),
+               ps(e_yy[k]), pr.counts[k], ps(pr.P_xy_kinetic[k]), ps(pr.P_xy_antisymmetric[k])});
+    w.close();
+}
+
+// The whole-box stress tensor of one instant (simulation units): kinetic part with the
+// velocity about the shear profile (Lees-Edwards) or the full velocity (periodic: no mean
+// flow), plus the contact virial (fields/stress.hpp).
+struct BoxState {
+    double theta = 0, t_rot = 0;
+    fields::StressTensor kinetic, contact;
+};
+BoxState box_state(const dem::Particles& s, const std::vector<dem::ContactRecord>& contacts,
+                   double shear_rate, double area, double mass, double inertia) {
+    BoxState b;
+    const auto n = static_cast<double>(s.size());
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        const double cx = s.vx[i] - shear_rate * s.y[i], cy = s.vy[i];
+        b.theta += cx * cx + cy * cy;
+        b.t_rot += s.omega[i] * s.omega[i];
+        b.kinetic.xx += mass * cx * cx;
+        b.kinetic.xy += mass * cx * cy;
+        b.kinetic.yx += mass * cy * cx;
+        b.kinetic.yy += mass * cy * cy;
+    }
+    b.theta /= n;           // <|c|^2> (theta = T / (U^2/8))
+    b.t_rot *= inertia / n; // I <w^2>: the rotational temperature (energy per disk x 2)
+    for (auto* t : {&b.kinetic})
+        t->xx /= area, t->xy /= area, t->yx /= area, t->yy /= area;
+    for (const auto& c : contacts) {
+        const auto v = fields::contact_virial(c);
+        b.contact.xx += v.xx / area;
+        b.contact.xy += v.xy / area;
+        b.contact.yx += v.yx / area;
+        b.contact.yy += v.yy / area;
+    }
+    return b;
+}
+
+// Least-squares line y = a + b x; returns {a, b, standard error of b}.
+std::array<double, 3> fit_line(const std::vector<double>& x, const std::vector<double>& y) {
+    const auto n = static_cast<double>(x.size());
+    double sx = 0, sy = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        sx += x[i];
+        sy += y[i];
+    }
+    const double mx = sx / n, my = sy / n;
+    double sxx = 0, sxy = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        sxx += (x[i] - mx) * (x[i] - mx);
+        sxy += (x[i] - mx) * (y[i] - my);
+    }
+    const double b = sxy / sxx, a = my - b * mx;
+    double ss = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        const double r = y[i] - a - b * x[i];
+        ss += r * r;
+    }
+    const double se = x.size() > 2 ? std::sqrt(ss / (n - 2) / sxx) : NAN;
+    return {a, b, se};
+}
+
+} // namespace
+
+RunObserver::RunObserver(const dem::Simulation& sim, const DemRunControl& rc, const fs::path& out,
+                         const std::uint64_t* offsets)
+    : rc_(rc), out_(out), boundary_(sim.boundary_kind()), dt_(sim.params().dt), lx_(sim.box().lx),
+      ly_(sim.box().ly), mass_(sim.params().system.mass), eps_t_(0.25 * sim.params().dt),
+      n_(sim.params().system.n_particles) {
+    const auto& f = rc_.fields;
+    auto open_csv = [&](const char* name, int slot, const std::vector<std::string>& columns) {
+        return offsets == nullptr
+                   ? core::CsvWriter(out_ / name, columns)
+                   : core::CsvWriter::reopen(out_ / name, columns.size(), offsets[slot]);
+    };
+    core::ensure_directory(out_ / "snapshots");
+    if (f.enabled) {
+        core::ensure_directory(out_ / "profiles");
+        core::ensure_directory(out_ / "fields");
+    }
+    const bool walls = boundary_ == dem::BoundaryKind::walls;
+    const double diameter = sim.params().system.diameter;
+    const bool periodic_y = sim.box().periodic_y;
+    const auto slab_grid = fields::SlabGrid::spanning(-ly_ / 2, ly_, f.slab_width, periodic_y);
+    const auto cell_grid = fields::CellGrid::spanning(
+        lx_, f.cell_size, fields::SlabGrid::spanning(-ly_ / 2, ly_, f.cell_size, periodic_y));
+    const double t_end = rc_.t_end;
+    for (double t : f.times) {
+        if (!f.enabled || t > t_end + 0.5 * dt_) continue;
+        windows_.push_back({t, std::max(0.0, t - f.window / 2), std::min(t_end, t + f.window / 2),
+                            fields::SlabProfileAccumulator(slab_grid, lx_, diameter, mass_),
+                            fields::CellFieldAccumulator(cell_grid, diameter), false});
+    }
+    steady_begin_ = std::min(f.steady_start, t_end);
+    steady_blocks_.assign(f.enabled ? static_cast<std::size_t>(f.steady_blocks) : 0,
+                          fields::SlabProfileAccumulator(slab_grid, lx_, diameter, mass_));
+    energy_ = open_csv("energy.csv", 0,
+                       {"t", "E_trans", "E_rot", "E_kin", "E_kin_paper", "E_spring",
+                        walls ? "W_wall_bottom" : "W_boundary", walls ? "W_wall_top" : "W_unused",
+                        "D_normal", "D_tangential", "D_sliding", "balance_residual"});
+    if (walls)
+        series_ = open_csv("wall.csv", 1,
+                           {"t", "Fx_bottom", "Fy_bottom", "Fx_top", "Fy_top", "power_bottom",
+                            "power_top", "c_wall_bottom", "c_wall_top"});
+    else
+        series_ = open_csv("box.csv", 1,
+                           {"t", "theta", "T", "T_rot", "P_xx", "P_xy", "P_yy", "P_xx_kinetic",
+                            "P_xy_kinetic", "P_yy_kinetic", "P_xy_contact", "collisions_per_disk",
+                            "W_boundary"});
+    if (f.enabled) {
+        contacts_ =
+            open_csv("contacts.csv", 2,
+                     {"t", "contact_fraction", "contact_fraction_mobile", "multibody_fraction",
+                      "coordination", "contacts", "wall_contacts", "multibody_contacts"});
+        if (walls)
+            stress_ = open_csv("stress.csv", 3,
+                               {"t", "tau_bottom", "tau_top", "p_bottom", "p_top", "tau_bulk",
+                                "p_bulk", "tau_bulk_contact", "p_bulk_contact"});
+    }
+    e0_ = sim.kinetic_energy().total() + sim.spring_energy();
+}
+
+const dem::Particles& RunObserver::state(const dem::Simulation& sim) {
+    if (boundary_ == dem::BoundaryKind::walls) return sim.particles();
+    box_state_ = sim.state_in_box();
+    return box_state_;
+}
+
+void RunObserver::start(dem::Simulation& sim) {
+    output(sim, boundary_ != dem::BoundaryKind::walls); // (wall.csv: interval averages, none at 0)
+    if (rc_.fields.enabled) sample(sim);
+}
+
+bool RunObserver::in_steady_window(double t) const {
+    return t >= steady_begin_ - eps_t_ && rc_.t_end > steady_begin_;
+}
+
+void RunObserver::drain_wall_sums(dem::Simulation& sim) {
+    const auto ws = sim.take_wall_sums();
+    add_wall_sums(wall_pending_, ws);
+    add_wall_sums(stress_pending_, ws);
+}
+
+void RunObserver::write_window(ProfileWindow& w) {
+    if (w.written) return;
+    w.written = true;
+    if (w.slabs.samples() == 0) return;
+    write_profile(out_ / "profiles" / ("t=" + time_label(w.time) + ".csv"), w.slabs.profile());
+    write_cell_fields(out_ / "fields" / ("t=" + time_label(w.time) + ".csv"), w.cells.fields());
+    w.slabs.clear();
+    w.cells.clear();
+}
+
+void RunObserver::sample(dem::Simulation& sim) {
+    const double t = sim.time();
+    const auto contacts = sim.contacts();
+    const auto& ps = state(sim);
+    for (auto& w : windows_)
+        if (!w.written && t >= w.t_begin - eps_t_ && t <= w.t_end + eps_t_) {
+            w.slabs.add_sample(ps, contacts);
+            w.cells.add_sample(ps);
+        }
+    const bool steady = in_steady_window(t);
+    if (steady) {
+        const auto nb = static_cast<int>(steady_blocks_.size());
+        const int b = std::clamp(
+            static_cast<int>(std::floor((t - steady_begin_) / (rc_.t_end - steady_begin_) * nb)), 0,
+            nb - 1);
+        steady_blocks_[b].add_sample(ps, contacts);
+    }
+    const auto cs = fields::contact_statistics(ps.size(), contacts);
+    contacts_.row({t, cs.contact_fraction(), cs.contact_fraction_mobile(), cs.multibody_fraction(),
+                   cs.coordination(), static_cast<double>(cs.contacts),
+                   static_cast<double>(cs.wall_contacts),
+                   static_cast<double>(cs.multibody_contacts)});
+    if (boundary_ == dem::BoundaryKind::walls) {
+        drain_wall_sums(sim);
+        const auto flux = fields::bulk_momentum_flux(ps, contacts, lx_ * ly_, mass_);
+        if (stress_pending_.steps > 0) {
+            const double n = static_cast<double>(stress_pending_.steps);
+            const auto ws =
+                fields::wall_stress(stress_pending_.fx[0] / n, stress_pending_.fy[0] / n,
+                                    stress_pending_.fx[1] / n, stress_pending_.fy[1] / n, lx_);
+            auto P = [](double v) { return fields::to_paper_stress(v); };
+            stress_.row({t, P(ws.tau[0]), P(ws.tau[1]), P(ws.p[0]), P(ws.p[1]), P(flux.xy()),
+                         P(flux.yy()), P(flux.contact_xy), P(flux.contact_yy)});
+            if (steady && t > steady_begin_ + eps_t_) { // interval inside the window
+                for (int side = 0; side < 2; ++side) {
+                    s_tau_[side].push_back(ws.tau[side]);
+                    s_p_[side].push_back(ws.p[side]);
+                }
+            }
+            stress_pending_ = {};
+        }
+        if (steady) {
+            s_tau_bulk_.push_back(flux.xy());
+            s_p_bulk_.push_back(flux.yy());
+        }
+    }
+    if (steady) {
+        s_contact_.push_back(cs.contact_fraction());
+        s_contact_mobile_.push_back(cs.contact_fraction_mobile());
+        s_multibody_.push_back(static_cast<double>(cs.multibody_contacts));
+        s_contacts_.push_back(static_cast<double>(cs.contacts));
+        s_coordination_.push_back(cs.coordination());
+    }
+    for (auto& w : windows_)
+        if (!w.written && t >= w.t_end - eps_t_) write_window(w);
+}
+
+void RunObserver::output(dem::Simulation& sim, bool with_series) {
+    const auto ke = sim.kinetic_energy();
+    const auto en = sim.energetics();
+    const double u = sim.spring_energy();
+    const double t = sim.time();
+    if (boundary_ == dem::BoundaryKind::walls) {
+        const double residual =
+            ke.total() + u - e0_ - (en.wall_work[0] + en.wall_work[1]) + en.dissipated();
+        energy_.row({t, ke.translational, ke.rotational, ke.total(),
+                     ke.total() / units::energy_unit_paper, u, en.wall_work[0], en.wall_work[1],
+                     en.dissipated_normal, en.dissipated_tangential, en.dissipated_sliding,
+                     residual});
+        if (!with_series) return;
+        drain_wall_sums(sim);
+        const auto ws = wall_pending_;
+        wall_pending_ = {};
+        const double n = ws.steps > 0 ? static_cast<double>(ws.steps) : 1.0;
+        series_.row({t, ws.fx[0] / n, ws.fy[0] / n, ws.fx[1] / n, ws.fy[1] / n, ws.power[0] / n,
+                     ws.power[1] / n, sim.wall(0).velocity, sim.wall(1).velocity});
+        return;
+    }
+    const double w = en.boundary_work;
+    const double residual = ke.total() + u - e0_ - w + en.dissipated();
+    energy_.row({t, ke.translational, ke.rotational, ke.total(),
+                 ke.total() / units::energy_unit_paper, u, w, 0.0, en.dissipated_normal,
+                 en.dissipated_tangential, en.dissipated_sliding, residual});
+    if (!with_series) return;
+    const auto& p = sim.params();
+    const auto b =
+        box_state(state(sim), sim.contacts(), sim.shear_rate(), lx_ * ly_, mass_, p.system.inertia);
+    const double coll = 2.0 * static_cast<double>(sim.collisions()) / static_cast<double>(n_);
+    auto P = [](double v) { return fields::to_paper_stress(v); };
+    series_.row({t, b.theta, 0.5 * b.theta, b.t_rot, P(b.kinetic.xx + b.contact.xx),
+                 P(b.kinetic.xy + b.contact.xy), P(b.kinetic.yy + b.contact.yy), P(b.kinetic.xx),
+                 P(b.kinetic.xy), P(b.kinetic.yy), P(b.contact.xy), coll, w});
+    b_t_.push_back(t);
+    b_theta_.push_back(b.theta);
+    b_trot_.push_back(b.t_rot);
+    b_pxx_.push_back(b.kinetic.xx + b.contact.xx);
+    b_pxy_.push_back(b.kinetic.xy + b.contact.xy);
+    b_pyy_.push_back(b.kinetic.yy + b.contact.yy);
+    b_coll_.push_back(coll);
+    b_work_.push_back(w);
+}
+
+void RunObserver::commit() {
+    energy_.commit();
+    series_.commit();
+    if (rc_.fields.enabled) {
+        contacts_.commit();
+        if (stress_.is_open()) stress_.commit();
+    }
+}
+
+void RunObserver::finish(dem::Simulation&) {
+    energy_.close();
+    series_.close();
+    for (auto& w : windows_)
+        write_window(w);
+    if (rc_.fields.enabled) {
+        contacts_.close();
+        if (stress_.is_open()) stress_.close();
+        if (std::any_of(steady_blocks_.begin(), steady_blocks_.end(),
+                        [](const auto& b) { return b.samples() > 0; }))
+            write_steady_profile(out_ / "steady_profile.csv", steady_blocks_);
+    }
+}
+
+json RunObserver::summary(const dem::Simulation& sim) const {
+    json j;
+    const auto& p = sim.params();
+    const auto& f = rc_.fields;
+    const int nb = f.steady_blocks;
+    if (f.enabled) {
+        json win = json::array();
+        for (const auto& w : windows_)
+            win.push_back({{"time", w.time}, {"t_begin", w.t_begin}, {"t_end", w.t_end}});
+        const auto slabs =
+            steady_blocks_.empty() ? fields::SlabGrid{} : steady_blocks_.front().grid();
+        j["fields"] = {{"sample_interval", static_cast<double>(f.sample_every) * dt_},
+                       {"window", f.window},
+                       {"profile_windows", win},
+                       {"steady_window", {steady_begin_, rc_.t_end}},
+                       {"steady_blocks", nb},
+                       {"slabs", slabs.n},
+                       {"slab_width", slabs.width},
+                       {"cells", f.cells},
+                       {"stress_unit", kStressUnitNote}};
+        const auto cf = fields::block_average(s_contact_, nb);
+        const auto mb = fields::block_ratio(s_multibody_, s_contacts_, nb);
+        j["contact_fraction"] = estimate_json(cf)["mean"];
+        j["multibody_fraction"] = estimate_json(mb)["mean"];
+        j["contact_statistics"] = {
+            {"contact_fraction", estimate_json(cf)},
+            {"contact_fraction_paper", paper::contact_fraction},
+            {"contact_fraction_mobile",
+             estimate_json(fields::block_average(s_contact_mobile_, nb))},
+            {"multibody_fraction", estimate_json(mb)},
+            {"multibody_fraction_paper", paper::multibody_fraction},
+            {"coordination_number", estimate_json(fields::block_average(s_coordination_, nb))},
+            {"window", {steady_begin_, rc_.t_end}}};
+    }
+    const double u = 1.0 / fields::paper_stress_unit;
+    if (boundary_ == dem::BoundaryKind::walls) {
+        if (!f.enabled) return j;
+        // Steady stresses in P*; the bulk is the box-averaged momentum flux (docs/fields.md).
+        std::vector<double> tau_mean, p_mean;
+        for (std::size_t k = 0; k < s_tau_[0].size(); ++k) {
+            tau_mean.push_back(0.5 * (s_tau_[0][k] + s_tau_[1][k]));
+            p_mean.push_back(0.5 * (s_p_[0][k] + s_p_[1][k]));
+        }
+        j["steady_stress"] = {
+            {"unit", kStressUnitNote},
+            {"tau_wall_bottom", estimate_json(fields::block_average(s_tau_[0], nb), u)},
+            {"tau_wall_top", estimate_json(fields::block_average(s_tau_[1], nb), u)},
+            {"tau_wall", estimate_json(fields::block_average(tau_mean, nb), u)},
+            {"p_wall_bottom", estimate_json(fields::block_average(s_p_[0], nb), u)},
+            {"p_wall_top", estimate_json(fields::block_average(s_p_[1], nb), u)},
+            {"p_wall", estimate_json(fields::block_average(p_mean, nb), u)},
+            {"tau_bulk", estimate_json(fields::block_average(s_tau_bulk_, nb), u)},
+            {"p_bulk", estimate_json(fields::block_average(s_p_bulk_, nb), u)},
+            {"tau_paper_fitted", paper::shear_stress},
+            {"p_paper_fitted",
+             p.contact.tangential ? paper::pressure_frictional : paper::pressure_frictionless},
+            {"window", {steady_begin_, rc_.t_end}}};
+        return j;
+    }
+    // ---- boxes: the steady window's block averages, beside the kinetic theory ----
+    auto window = [&](const std::vector<double>& v) {
+        std::vector<double> w;
+        for (std::size_t k = 0; k < v.size(); ++k)
+            if (in_steady_window(b_t_[k])) w.push_back(v[k]);
+        return w;
+    };
+    const double rate = sim.shear_rate();
+    const double area = lx_ * ly_;
+    json box;
+    box["window"] = {steady_begin_, rc_.t_end};
+    box["blocks"] = nb;
+    box["unit"] = kStressUnitNote;
+    box["theta"] = estimate_json(fields::block_average(window(b_theta_), nb));
+    box["T"] = estimate_json(fields::block_average(window(b_theta_), nb), 0.5);
+    box["T_rot"] = estimate_json(fields::block_average(window(b_trot_), nb));
+    box["P_xx"] = estimate_json(fields::block_average(window(b_pxx_), nb), u);
+    box["P_xy"] = estimate_json(fields::block_average(window(b_pxy_), nb), u);
+    box["P_yy"] = estimate_json(fields::block_average(window(b_pyy_), nb), u);
+    // The same time averages from the exact work of the sliding boundary and the collision
+    // count (no sampling): P_xy = -dW/dt / (rate A), collisions per disk per unit time.
+    const auto tw = window(b_t_), ww = window(b_work_), cw = window(b_coll_);
+    if (tw.size() >= 2) {
+        const double span = tw.back() - tw.front();
+        if (rate > 0)
+            box["P_xy_from_work"] = number(-(ww.back() - ww.front()) / (span * rate * area) * u);
+        box["collision_frequency"] = number((cw.back() - cw.front()) / span);
+    }
+    box["collisions_per_disk"] = b_coll_.empty() ? 0.0 : b_coll_.back();
+    box["nu"] = p.system.area_fraction;
+    box["shear_rate"] = rate;
+    // The kinetic theory for this box (kinetic/homogeneous_states.hpp): with e the normal
+    // restitution of the contact law (Yoon-Jenkins with tangential forces, docs/kinetic.md),
+    // with both forms of the collisional dissipation.
+    const double e_bar = dem::restitution_normal(p.contact, 2.0);
+    const double e =
+        p.contact.tangential ? kinetic::yoon_jenkins_restitution(e_bar, p.contact.mu) : e_bar;
+    json theory;
+    theory["e"] = e;
+    theory["e_from"] = p.contact.tangential ? "Yoon-Jenkins e_bar - mu + 2 mu^2 (1 + e_bar)"
+                                            : "e_bar of the contact law";
+    theory["radial_distribution"] = "volfson";
+    const double nu = p.system.area_fraction;
+    for (auto model :
+         {kinetic::DissipationModel::jenkins_richman, kinetic::DissipationModel::printed}) {
+        kinetic::Closures c;
+        c.chi.model = model;
+        json t;
+        try {
+            if (boundary_ == dem::BoundaryKind::lees_edwards && rate > 0) {
+                const auto s = kinetic::uniform_shear_state(nu, e, c);
+                const double r2 = rate * rate;
+                t = {{"theta", s.theta * r2},
+                     {"P_xx", s.p_xx * r2},
+                     {"P_yy", s.p_yy * r2},
+                     {"P_xy", s.p_xy * r2}};
+                auto ratio = [&](const char* key, const json& predicted) {
+                    const json& m = box[key]["mean"];
+                    return m.is_number() ? number(m.get<double>() / predicted.get<double>())
+                                         : json(nullptr);
+                };
+                t["ratio_measured_over_predicted"] = {{"theta", ratio("theta", t["theta"])},
+                                                      {"P_xx", ratio("P_xx", t["P_xx"])},
+                                                      {"P_yy", ratio("P_yy", t["P_yy"])},
+                                                      {"P_xy", ratio("P_xy", t["P_xy"])}};
+            } else if (!b_theta_.empty()) {
+                const double t0 = kinetic::haff_time(nu, e, b_theta_.front(), c);
+                t = {{"haff_time", t0}, {"cooling_rate_zeta0", 2.0 / t0}};
+            }
+        } catch (const std::domain_error& err) {
+            t = {{"error", err.what()}};
+        }
+        theory[kinetic::to_string(model)] = t;
+    }
+    box["theory"] = theory;
+    // Cooling (no shear): Haff's law theta_0/(1 + t/t0)^2 fitted as theta^(-1/2) linear in t,
+    // and the decay per collision d ln T / dc, beside the hard-disk -(1 - e^2)/2.
+    if (rate == 0 && b_theta_.size() > 3) {
+        std::vector<double> inv_sqrt, log_t;
+        for (double th : b_theta_) {
+            inv_sqrt.push_back(1.0 / std::sqrt(th));
+            log_t.push_back(std::log(th));
+        }
+        const auto fh = fit_line(b_t_, inv_sqrt);
+        const auto fc = fit_line(b_coll_, log_t);
+        box["haff_fit"] = {{"theta0", number(1.0 / (fh[0] * fh[0]))},
+                           {"t0", number(fh[0] / fh[1])},
+                           {"t0_standard_error", number(fh[0] / (fh[1] * fh[1]) * fh[2])},
+                           {"over", {b_t_.front(), b_t_.back()}}};
+        box["decay_per_collision"] = {{"dlnT_dc", number(fc[1])},
+                                      {"standard_error", number(fc[2])},
+                                      {"hard_disk", -(1 - e_bar * e_bar) / 2},
+                                      {"ratio", number(fc[1] / (-(1 - e_bar * e_bar) / 2))}};
+    }
+    j["box"] = box;
+    return j;
+}
+
+std::array<std::uint64_t, RunObserver::kCsvFiles> RunObserver::flush_offsets() {
+    std::array<std::uint64_t, kCsvFiles> o{};
+    core::CsvWriter* files[kCsvFiles] = {&energy_, &series_, &contacts_, &stress_};
+    for (int k = 0; k < kCsvFiles; ++k)
+        o[k] = files[k]->is_open() ? files[k]->flush_offset() : 0;
+    return o;
+}
+
+void RunObserver::save(core::ByteWriter& w) const {
+    w.pod(e0_);
+    // Only windows holding samples carry their accumulators (a 2D cell map is MBs).
+    for (const auto& win : windows_) {
+        w.pod(static_cast<std::uint8_t>(win.written));
+        const std::uint8_t active = win.slabs.samples() > 0 || win.cells.samples() > 0;
+        w.pod(active);
+        if (active) {
+            win.slabs.save(w);
+            win.cells.save(w);
+        }
+    }
+    for (const auto& b : steady_blocks_)
+        b.save(w);
+    for (const auto* v :
+         {&s_contact_, &s_contact_mobile_, &s_multibody_, &s_contacts_, &s_coordination_,
+          &s_tau_[0], &s_tau_[1], &s_p_[0], &s_p_[1], &s_tau_bulk_, &s_p_bulk_, &b_t_, &b_theta_,
+          &b_trot_, &b_pxx_, &b_pxy_, &b_pyy_, &b_coll_, &b_work_})
+        w.vec(*v);
+    w.pod(wall_pending_);
+    w.pod(stress_pending_);
+}
+
+void RunObserver::load(core::ByteReader& r) {
+    r.pod(e0_);
+    for (auto& win : windows_) {
+        std::uint8_t written;
+        r.pod(written);
+        win.written = written != 0;
+        std::uint8_t active;
+        r.pod(active);
+        if (active) {
+            win.slabs.load(r);
+            win.cells.load(r);
+        }
+    }
+    for (auto& b : steady_blocks_)
+        b.load(r);
+    for (auto* v : {&s_contact_, &s_contact_mobile_, &s_multibody_, &s_contacts_, &s_coordination_,
+                    &s_tau_[0], &s_tau_[1], &s_p_[0], &s_p_[1], &s_tau_bulk_, &s_p_bulk_, &b_t_,
+                    &b_theta_, &b_trot_, &b_pxx_, &b_pxy_, &b_pyy_, &b_coll_, &b_work_})
+        r.vec(*v);
+    r.pod(wall_pending_);
+    r.pod(stress_pending_);
+}
+
+} // namespace gs::driver

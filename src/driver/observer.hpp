@@ -1,0 +1,95 @@
+#pragma once
+// The measurement during a DEM run (docs/fields.md, docs/dem.md "Runs"): what `granshear dem`
+// and the Python module write besides the trajectory.
+//   every output interval   energy.csv (energies, work, dissipation, balance residual), and
+//                           wall.csv (channel: wall forces and power) or box.csv (periodic and
+//                           Lees-Edwards boxes: the whole-box stress tensor, temperatures,
+//                           collisions per disk, the work of the sliding boundary);
+//   every sample interval   the coarse-grained profiles and 2D fields of the requested windows,
+//                           the steady-window blocks, contacts.csv, stress.csv (channel);
+//   at the end              the remaining profiles, steady_profile.csv and the summary's
+//                           measured numbers (block averages with errors), beside the kinetic
+//                           theory's predictions for the homogeneous states.
+// It saves and loads itself in a run checkpoint, and continues its CSV files from the byte
+// offsets recorded there, so that a resumed run writes the same bytes as an uninterrupted one.
+#include "core/bytes.hpp"
+#include "core/io.hpp"
+#include "dem/simulation.hpp"
+#include "driver/run_control.hpp"
+#include "fields/cell_fields.hpp"
+#include "fields/slab_profiles.hpp"
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace gs::driver {
+
+class RunObserver {
+  public:
+    static constexpr int kCsvFiles = 4; // energy, wall or box, contacts, stress
+
+    // A new run (offsets = nullptr: the CSV files are created) or a resumed one (continued from
+    // the recorded byte offsets).
+    RunObserver(const dem::Simulation& sim, const DemRunControl& rc,
+                const std::filesystem::path& out, const std::uint64_t* offsets = nullptr);
+
+    // Step 0 of a new run: the first rows.
+    void start(dem::Simulation& sim);
+    bool sample_due(std::int64_t step) const {
+        return rc_.fields.enabled && step % rc_.fields.sample_every == 0;
+    }
+    bool output_due(std::int64_t step) const {
+        return step % rc_.energy_every == 0 || step == rc_.steps_total;
+    }
+    void sample(dem::Simulation& sim);
+    void output(dem::Simulation& sim, bool with_series = true);
+    // Renames the CSV files written so far into place (a long run publishes partial results).
+    void commit();
+    // The end of the run: the remaining profiles, the steady profile; the files closed.
+    void finish(dem::Simulation& sim);
+    // The measured numbers (and the theory beside them) for summary.json.
+    nlohmann::json summary(const dem::Simulation& sim) const;
+
+    std::array<std::uint64_t, kCsvFiles> flush_offsets();
+    void save(core::ByteWriter& w) const;
+    void load(core::ByteReader& r);
+
+  private:
+    struct ProfileWindow {
+        double time, t_begin, t_end;
+        fields::SlabProfileAccumulator slabs;
+        fields::CellFieldAccumulator cells;
+        bool written = false;
+    };
+    void write_window(ProfileWindow& w);
+    void drain_wall_sums(dem::Simulation& sim);
+    bool in_steady_window(double t) const;
+    // The state the fields see: every disk in the box (dem::Simulation::state_in_box).
+    const dem::Particles& state(const dem::Simulation& sim);
+
+    DemRunControl rc_;
+    std::filesystem::path out_;
+    dem::BoundaryKind boundary_;
+    double dt_, lx_, ly_, mass_, steady_begin_, eps_t_;
+    std::int64_t n_;
+    core::CsvWriter energy_, series_, contacts_, stress_; // series_: wall.csv or box.csv
+    std::vector<ProfileWindow> windows_;
+    std::vector<fields::SlabProfileAccumulator> steady_blocks_;
+    // The energy at t = 0 (the balance residual), restored on resume.
+    double e0_ = 0;
+    // Channel: wall sums taken from the engine at every output and sample, shared by wall.csv
+    // (output intervals) and stress.csv (sample intervals).
+    dem::WallSums wall_pending_, stress_pending_;
+    // Steady-window series, one entry per sample (contacts, channel stresses) or per output
+    // (boxes: theta, T_rot, P_xx, P_xy, P_yy in simulation units).
+    std::vector<double> s_contact_, s_contact_mobile_, s_multibody_, s_contacts_, s_coordination_;
+    std::vector<double> s_tau_[2], s_p_[2], s_tau_bulk_, s_p_bulk_;
+    std::vector<double> b_t_, b_theta_, b_trot_, b_pxx_, b_pxy_, b_pyy_, b_coll_, b_work_;
+    dem::Particles box_state_; // (a copy for the boxes, reused)
+};
+
+} // namespace gs::driver
