@@ -93,6 +93,7 @@ std::unique_ptr<DemRun> DemRun::resume(const fs::path& dir, const dem::DemParams
         r.pod(ns);
         run->next_snap_ = static_cast<std::size_t>(ns);
         r.pod(run->advance_seconds_);
+        r.pod(run->max_overlap_);
         run->observer_ = std::make_unique<RunObserver>(*run->sim_, rc, dir, offsets);
         run->observer_->load(r);
         if (!r.done()) throw std::invalid_argument("run checkpoint has trailing data");
@@ -132,6 +133,7 @@ void DemRun::write_checkpoint() {
     w.vec(sim_->checkpoint());
     w.pod(static_cast<std::uint64_t>(next_snap_));
     w.pod(advance_seconds_);
+    w.pod(max_overlap_);
     observer_->save(w);
     core::write_file_atomic(out_ / "checkpoint.bin", [&] {
         const auto blob = core::frame_blob(kRunMagic, kRunCheckpointVersion, w.out);
@@ -183,6 +185,7 @@ DemRun::Outcome DemRun::advance_to(std::int64_t target_step, const std::function
             observer_->output(sim);
             // Blow-up check: stop with the outputs so far and the last checkpoint kept.
             problem_ = sim.health_problem(rc_.max_overlap);
+            max_overlap_ = std::max(max_overlap_, sim.max_overlap());
             sim.clear_max_overlap();
             if (!problem_.empty()) {
                 observer_->commit();
@@ -237,6 +240,8 @@ json DemRun::summary() const {
                                    : 1.0;
     j["seed"] = p.seed;
     j["rebuilds"] = sim.rebuilds();
+    // The largest overlap seen (at the output steps' checks), in diameters.
+    j["max_overlap"] = max_overlap_ / p.system.diameter;
     j["final_energy"] = ke.total();
     j["final_energy_paper_units"] = ke.total() / units::energy_unit_paper;
     j["final_energy_translational"] = ke.translational;

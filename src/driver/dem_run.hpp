@@ -73,6 +73,7 @@ class DemRun {
     std::vector<std::int64_t> snapshot_steps_; // sorted
     std::size_t next_snap_ = 0;
     double advance_seconds_ = 0, wall_seconds_ = 0;
+    double max_overlap_ = 0; // over the run
     std::string problem_;
 };
 

@@ -119,10 +119,22 @@ void write_steady_profile(const fs::path& path,
 struct BoxState {
     double theta = 0, t_rot = 0;
     fields::StressTensor kinetic, contact;
+    // Structure (docs/fields.md, "Structure in a box"): var/mean of the counts in cells of
+    // about 10 sigma (1 for an ideal gas, below for excluded volume, far above with clusters);
+    // |rho_k|^2 / N of the first layering mode k = (0, 2 pi/L_y) and of the first mode along x,
+    // k = (2 pi/L_x, k_y) with the smallest k_y the box allows (Lees-Edwards: k_x offset +
+    // k_y L_y in 2 pi Z).
+    double density_variance_ratio = 0, s_layer = 0, s_x = 0;
+    // The share of the kinetic energy (about the shear profile) in the mean flow of the same
+    // cells, sum_cells n_c |u_c|^2 / sum_i |c_i|^2: about cells / N for a homogeneous gas, large
+    // when vortices (the shear mode of the cooling state) or streams form.
+    double flow_energy_fraction = 0;
 };
 BoxState box_state(const dem::Particles& s, const std::vector<dem::ContactRecord>& contacts,
-                   double shear_rate, double area, double mass, double inertia) {
+                   double shear_rate, double offset, double lx, double ly, double mass,
+                   double inertia) {
     BoxState b;
+    const double area = lx * ly;
     const auto n = static_cast<double>(s.size());
     for (std::size_t i = 0; i < s.size(); ++i) {
         const double cx = s.vx[i] - shear_rate * s.y[i], cy = s.vy[i];
@@ -144,6 +156,39 @@ BoxState box_state(const dem::Particles& s, const std::vector<dem::ContactRecord
         b.contact.yx += v.yx / area;
         b.contact.yy += v.yy / area;
     }
+    // Structure: the counts in cells (positions in the box: state_in_box).
+    const int nx = std::max(1, static_cast<int>(std::lround(lx / 10.0)));
+    const int ny = std::max(1, static_cast<int>(std::lround(ly / 10.0)));
+    std::vector<double> count(static_cast<std::size_t>(nx) * ny, 0.0);
+    std::vector<double> sum_cx(count.size(), 0.0), sum_cy(count.size(), 0.0);
+    const double two_pi = 2.0 * units::pi;
+    const double kx = two_pi / lx;
+    const double ky_x = two_pi * (std::round(offset / lx) - offset / lx) / ly;
+    double lc = 0, ls = 0, xc = 0, xs = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        const int cx = std::clamp(static_cast<int>(s.x[i] / lx * nx), 0, nx - 1);
+        const int cy = std::clamp(static_cast<int>((s.y[i] + 0.5 * ly) / ly * ny), 0, ny - 1);
+        const auto cell = static_cast<std::size_t>(cy) * nx + cx;
+        count[cell] += 1;
+        sum_cx[cell] += s.vx[i] - shear_rate * s.y[i];
+        sum_cy[cell] += s.vy[i];
+        const double a = two_pi * s.y[i] / ly, c = kx * s.x[i] + ky_x * s.y[i];
+        lc += std::cos(a);
+        ls += std::sin(a);
+        xc += std::cos(c);
+        xs += std::sin(c);
+    }
+    const double mean = n / static_cast<double>(count.size());
+    double var = 0, flow = 0;
+    for (std::size_t c = 0; c < count.size(); ++c) {
+        var += (count[c] - mean) * (count[c] - mean);
+        if (count[c] > 0) flow += (sum_cx[c] * sum_cx[c] + sum_cy[c] * sum_cy[c]) / count[c];
+    }
+    b.flow_energy_fraction = b.theta > 0 ? flow / (b.theta * n) : 0.0;
+    var /= static_cast<double>(count.size());
+    b.density_variance_ratio = var / mean;
+    b.s_layer = (lc * lc + ls * ls) / n;
+    b.s_x = (xc * xc + xs * xs) / n;
     return b;
 }
 
@@ -217,7 +262,8 @@ RunObserver::RunObserver(const dem::Simulation& sim, const DemRunControl& rc, co
         series_ = open_csv("box.csv", 1,
                            {"t", "theta", "T", "T_rot", "P_xx", "P_xy", "P_yy", "P_xx_kinetic",
                             "P_xy_kinetic", "P_yy_kinetic", "P_xy_contact", "collisions_per_disk",
-                            "W_boundary"});
+                            "W_boundary", "density_variance_ratio", "S_layer", "S_x",
+                            "flow_energy_fraction"});
     if (f.enabled) {
         contacts_ =
             open_csv("contacts.csv", 2,
@@ -347,13 +393,14 @@ void RunObserver::output(dem::Simulation& sim, bool with_series) {
                  en.dissipated_tangential, en.dissipated_sliding, residual});
     if (!with_series) return;
     const auto& p = sim.params();
-    const auto b =
-        box_state(state(sim), sim.contacts(), sim.shear_rate(), lx_ * ly_, mass_, p.system.inertia);
+    const auto b = box_state(state(sim), sim.contacts(), sim.shear_rate(), sim.image_offset(),
+                             lx_, ly_, mass_, p.system.inertia);
     const double coll = 2.0 * static_cast<double>(sim.collisions()) / static_cast<double>(n_);
     auto P = [](double v) { return fields::to_paper_stress(v); };
     series_.row({t, b.theta, 0.5 * b.theta, b.t_rot, P(b.kinetic.xx + b.contact.xx),
                  P(b.kinetic.xy + b.contact.xy), P(b.kinetic.yy + b.contact.yy), P(b.kinetic.xx),
-                 P(b.kinetic.xy), P(b.kinetic.yy), P(b.contact.xy), coll, w});
+                 P(b.kinetic.xy), P(b.kinetic.yy), P(b.contact.xy), coll, w,
+                 b.density_variance_ratio, b.s_layer, b.s_x, b.flow_energy_fraction});
     b_t_.push_back(t);
     b_theta_.push_back(b.theta);
     b_trot_.push_back(b.t_rot);
