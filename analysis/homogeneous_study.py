@@ -184,6 +184,8 @@ def study_usf(binary, out, seeds, jobs, quick):
                 series = box_series(j[0])
                 w = series["t"] >= start
                 homog.append({"density_variance_ratio": float(series["density_variance_ratio"][w].mean()),
+                              "S_layer_mean": float(series["S_layer"][w].mean()),
+                              "S_x_mean": float(series["S_x"][w].mean()),
                               "S_layer_max": float(series["S_layer"][w].max()),
                               "S_x_max": float(series["S_x"][w].max())})
                 theory = b["theory"]
@@ -201,6 +203,8 @@ def study_usf(binary, out, seeds, jobs, quick):
                 row[form]["ratio"] = {k: row[k] / t[k] for k in ("theta", "P_xx", "P_yy", "P_xy")}
             row["homogeneity"] = {
                 "density_variance_ratio": float(np.mean([h["density_variance_ratio"] for h in homog])),
+                "S_layer_mean": float(np.mean([h["S_layer_mean"] for h in homog])),
+                "S_x_mean": float(np.mean([h["S_x_mean"] for h in homog])),
                 "S_layer_max": float(max(h["S_layer_max"] for h in homog)),
                 "S_x_max": float(max(h["S_x_max"] for h in homog))}
             rows.append(row)
@@ -354,15 +358,15 @@ def report(out, res):
              f"The energy share of the mean flow in 10-sigma cells (vortices: the shear mode) grows fivefold "
              f"(from {lg['flow_energy_start']:.3f}) by t = {lg['t_flow_energy_5x']} and is {lg['flow_energy_end']:.3f} at the end.\n")
     L.append("## Uniform shear flow (N = 400, shear rate 1, window t in [%g, %g])\n" % tuple(u["window"]))
-    L.append("| nu | mu | e | theta | T_rot | P*_xx | P*_yy | P*_xy | theta/JR | theta/printed | P_xy/JR | P_xy/printed | P_yy/JR | P_xx/JR | dens. var. | max S | max overlap |")
-    L.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    L.append("| nu | mu | e | theta | T_rot | P*_xx | P*_yy | P*_xy | theta/JR | theta/printed | P_xy/JR | P_xy/printed | P_yy/JR | P_xx/JR | dens. var. | <S_layer> | <S_x> | max overlap |")
+    L.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in u["rows"]:
         jr, pr = r["jenkins_richman"]["ratio"], r["printed"]["ratio"]
         L.append(f"| {r['nu']:g} | {0.2 if r['friction'] else 0} | {r['e']:.4f} | {r['theta']:.3f} +- {r['theta_err']:.3f} | "
                  f"{r['T_rot']:.3f} +- {r['T_rot_err']:.3f} | {r['P_xx']:.4f} +- {r['P_xx_err']:.4f} | "
                  f"{r['P_yy']:.4f} +- {r['P_yy_err']:.4f} | {r['P_xy']:.4f} +- {r['P_xy_err']:.4f} | "
                  f"{jr['theta']:.3f} | {pr['theta']:.3f} | {jr['P_xy']:.3f} | {pr['P_xy']:.3f} | {jr['P_yy']:.3f} | {jr['P_xx']:.3f} | "
-                 f"{r['homogeneity']['density_variance_ratio']:.2f} | {max(r['homogeneity']['S_layer_max'], r['homogeneity']['S_x_max']):.1f} | {r['max_overlap']:.2f} |")
+                 f"{r['homogeneity']['density_variance_ratio']:.2f} | {r['homogeneity']['S_layer_mean']:.2f} | {r['homogeneity']['S_x_mean']:.2f} | {r['max_overlap']:.2f} |")
     L.append("")
     L.append("Predicted values (JR, printed): " + "; ".join(
         f"nu {r['nu']:g} mu {0.2 if r['friction'] else 0}: theta {r['jenkins_richman']['theta']:.3f} / {r['printed']['theta']:.3f}, "

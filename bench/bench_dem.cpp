@@ -140,6 +140,53 @@ void scaling(benchmark::State& st) {
     st.SetLabel(lazy ? "lazy" : "sweep");
 }
 
+// The homogeneous boxes next to the channel (issue 16): the paper's contact law, nu = 0.121,
+// the gas at theta ~ 2 in each (the channel's dilute state at t = 1, the cooling box from
+// theta = 2, the sheared box at the rate whose steady theta is ~2); N = 5000 or 1e5 (the
+// channel's width and the boxes' side grown with sqrt(N)).  Arguments: state (0 channel,
+// 1 periodic cooling, 2 Lees-Edwards shear), N, threads, lazy.  Reported with the collisions
+// per particle-step, so that states of different collision rates can be compared.
+void boxes(benchmark::State& st) {
+    const int state = static_cast<int>(st.range(0));
+    const auto n = st.range(1);
+    const int threads = static_cast<int>(st.range(2));
+    const bool lazy = st.range(3) != 0;
+    omp_set_num_threads(threads);
+    auto p = paper(threads, lazy);
+    p.system.n_particles = n;
+    p.system.channel_width = 180.0 * std::sqrt(static_cast<double>(n) / 5000.0);
+    if (state == 1) p.system.boundary = dem::BoundaryKind::periodic;
+    if (state == 2) {
+        p.system.boundary = dem::BoundaryKind::lees_edwards;
+        p.system.shear_rate = 0.27; // steady theta ~ 2 at nu = 0.121 (docs/homogeneous.md)
+    }
+    std::unique_ptr<dem::Simulation> sim;
+    try {
+        sim = std::make_unique<dem::Simulation>(p);
+    } catch (const std::exception& e) {
+        st.SkipWithError(e.what());
+        return;
+    }
+    sim->advance(2500); // t = 1
+    const std::int64_t chunk = 500;
+    const auto c0 = sim->collisions();
+    const auto i0 = sim->integrated_particle_steps();
+    for (auto _ : st)
+        sim->advance(chunk);
+    const double steps = static_cast<double>(st.iterations()) * chunk;
+    const double ps = steps * static_cast<double>(n);
+    st.counters["ns_per_particle_step"] =
+        benchmark::Counter(ps * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+    st.counters["collisions_per_particle_step"] =
+        2.0 * static_cast<double>(sim->collisions() - c0) / ps;
+    st.counters["active_fraction"] =
+        static_cast<double>(sim->integrated_particle_steps() - i0) / ps;
+    st.counters["N"] = static_cast<double>(n);
+    st.counters["threads"] = sim->threads_used();
+    const char* names[] = {"channel", "periodic", "lees_edwards"};
+    st.SetLabel(std::string(names[state]) + (lazy ? " lazy" : " sweep"));
+}
+
 BENCHMARK_CAPTURE(run, dilute, std::string("dilute"))
     ->ArgsProduct({{1, 2}, {1, 0}})
     ->Iterations(8)
@@ -156,4 +203,9 @@ BENCHMARK(scaling)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(10);
+BENCHMARK(boxes)
+    ->ArgsProduct({{0, 1, 2}, {5000, 100000}, {1}, {1, 0}})
+    ->Iterations(8)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_MAIN();
