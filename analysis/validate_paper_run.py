@@ -155,6 +155,7 @@ def main():
     seeds = [int(x) for x in (a.seeds or ("1,2,3,4" if a.write_reference else "5,6,7,8")).split(",")]
     work = Path(a.workdir) if a.workdir else Path(tempfile.mkdtemp(prefix="granshear_validate_"))
     work.mkdir(parents=True, exist_ok=True)
+    prov = provenance(a.binary) if a.write_reference else None  # the tree as the runs start
     t0 = datetime.datetime.now()
     try:
         per_seed = run_seeds(a.binary, seeds, a.jobs, work)
@@ -164,7 +165,6 @@ def main():
     wall = (datetime.datetime.now() - t0).total_seconds()
     st = statistics(per_seed)
     if a.write_reference:
-        prov = provenance(a.binary)
         prov["command"] += ",".join(map(str, seeds))
         prov["wall_seconds"] = wall
         ref = {"about": "Reference of the validate tier: the paper's DEM run, four seeds (docs/reproduce.md, "

@@ -3,13 +3,16 @@
 #include "cli_runner.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -57,19 +60,77 @@ TEST(CliDem, ConfigurationErrorsNameTheKeyAndExitWith2) {
 }
 
 TEST(CliDem, ShortRunWritesItsOutputs) {
+    // 500 disks, t = 0.2 = 500 steps of dt = 4e-4, energy every 0.1, snapshots at 0 and 0.2.
     const auto out = tmpdir("run");
     const auto r = run("dem " + kPaper + " --out " + out.string() +
                        " --set run.t_end=0.2 --set system.n_particles=500 --set run.threads=1 "
                        "--set output.snapshot_times=[0,0.2] -q");
     ASSERT_EQ(r.code, 0) << r.output;
-    for (auto f :
-         {"energy.csv", "wall.csv", "summary.json", "snapshots/t=0.csv", "snapshots/t=0.2.csv"})
-        EXPECT_TRUE(fs::exists(out / f)) << f;
-    std::ifstream in(out / "summary.json");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    for (auto key : {"n_particles", "box_lx", "box_ly", "steps", "sim_time", "wall_seconds",
-                     "ns_per_particle_step", "threads", "final_energy"})
-        EXPECT_NE(ss.str().find(std::string("\"") + key + "\""), std::string::npos) << key;
+    auto slurp = [](const fs::path& p) {
+        std::ifstream in(p);
+        std::stringstream ss;
+        ss << in.rdbuf();
+        return ss.str();
+    };
+    auto rows = [&](const fs::path& p) {
+        std::vector<std::vector<double>> v;
+        std::stringstream ss(slurp(p));
+        std::string line;
+        std::getline(ss, line); // header
+        while (std::getline(ss, line)) {
+            std::vector<double> row;
+            std::stringstream ls(line);
+            std::string cell;
+            while (std::getline(ls, cell, ','))
+                row.push_back(std::stod(cell));
+            v.push_back(row);
+        }
+        return v;
+    };
+    // summary.json: the run that was asked for, in the documented keys and types
+    const auto j = nlohmann::json::parse(slurp(out / "summary.json"));
+    EXPECT_EQ(j["n_particles"].get<long>(), 500);
+    EXPECT_EQ(j["steps"].get<long>(), 500);
+    EXPECT_NEAR(j["sim_time"].get<double>(), 0.2, 1e-12);
+    EXPECT_EQ(j["threads"].get<int>(), 1);
+    EXPECT_DOUBLE_EQ(j["box_ly"].get<double>(), 180.0);
+    // L_x = N (pi/4) / (nu_bar Delta), rounded to whole wall disks of spacing ~1 (docs/dem.md)
+    const double lx = 500 * 3.14159265358979323846 / 4 / (0.121 * 180.0);
+    EXPECT_NEAR(j["box_lx"].get<double>(), lx, 1e-9 * lx);
+    EXPECT_GT(j["wall_seconds"].get<double>(), 0.0);
+    EXPECT_GT(j["ns_per_particle_step"].get<double>(), 0.0);
+    EXPECT_LT(j["ns_per_particle_step"].get<double>(), 1e5);
+    // energy.csv: rows at t = 0, 0.1, 0.2; the last row's E_kin is the summary's final energy,
+    // which for theta(0) = 2 starts at N theta/2 = 500 and changes little in 500 steps
+    const auto energy = rows(out / "energy.csv");
+    ASSERT_EQ(energy.size(), 3u);
+    for (std::size_t k = 0; k < energy.size(); ++k)
+        EXPECT_NEAR(energy[k][0], 0.1 * k, 1e-9);
+    EXPECT_DOUBLE_EQ(energy.back()[3], j["final_energy"].get<double>());
+    EXPECT_NEAR(energy.front()[3], 500.0, 50.0);
+    EXPECT_NEAR(energy.back()[4], energy.back()[3] / 2.0, 1e-9); // E in m U^2/2 = E / 2
+    // the energy balance closes (the last column is its residual)
+    EXPECT_LT(std::abs(energy.back().back()), 1e-3 * energy.front()[3]);
+    // wall.csv: one row per energy interval after t = 0, walls at +-U/2 = +-1
+    const auto wall = rows(out / "wall.csv");
+    ASSERT_GE(wall.size(), 2u);
+    EXPECT_NEAR(wall.back()[7], -1.0, 1e-3);
+    EXPECT_NEAR(wall.back()[8], 1.0, 1e-3);
+    // snapshots: every disk once, inside the box
+    for (const char* f : {"snapshots/t=0.csv", "snapshots/t=0.2.csv"}) {
+        const auto snap = rows(out / f);
+        ASSERT_EQ(snap.size(), 500u) << f;
+        std::set<long> ids;
+        for (const auto& row : snap) {
+            ASSERT_EQ(row.size(), 6u) << f;
+            ids.insert(static_cast<long>(row[0]));
+            EXPECT_GE(row[1], 0.0) << f;
+            EXPECT_LT(row[1], j["box_lx"].get<double>()) << f;
+            EXPECT_LT(std::abs(row[2]), 90.0) << f;
+        }
+        EXPECT_EQ(ids.size(), 500u) << f;
+        EXPECT_EQ(*ids.begin(), 0);
+        EXPECT_EQ(*ids.rbegin(), 499);
+    }
     fs::remove_all(out);
 }

@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <set>
+#include <utility>
 
 using namespace gs;
 
@@ -58,20 +61,43 @@ TEST(Conservation, ElasticFrictionlessGasConservesEnergy) {
     // AB2 error of one contact is second order in dt (about 5e-4 of the pair's normal energy
     // per collision at dt = 4e-4, docs/dem.md); the gas is dilute enough (nu = 0.02,
     // theta = 0.02: under one collision per particle over the run) for the drift to stay
-    // below 1e-4.  The stored spring energy is part of the total.
+    // below 1e-4.  The stored spring energy is part of the total.  That collisions happen is
+    // checked too: their number against the Enskog collision rate of hard disks,
+    // N n sigma g sqrt(pi T/m) t (T = theta/2 per unit mass), 74.5 here; a run without contacts
+    // would conserve energy trivially.
     auto p = periodic_gas(400, 0.02, 0.02, 3);
     p.contact.eta_n = 0;
     p.contact.tangential = false;
     dem::Simulation sim(p);
     const double e0 = sim.kinetic_energy().total() + sim.spring_energy();
     double max_dev = 0;
-    for (int k = 0; k < 100; ++k) {
-        sim.advance(1000);
-        const double e = sim.kinetic_energy().total() + sim.spring_energy();
-        max_dev = std::max(max_dev, std::fabs(e - e0) / e0);
+    // a contact lasts pi / sqrt(2 k_n) = 51 steps: sampled every 20 steps, each is seen; a pair
+    // in contact now and not at the previous sample is a new collision
+    std::set<std::pair<int, int>> previous;
+    long collisions = 0;
+    for (int k = 0; k < 5000; ++k) {
+        sim.advance(20);
+        std::set<std::pair<int, int>> now;
+        for (const auto& c : sim.contacts()) {
+            const auto key = std::minmax(sim.ids()[c.i], sim.ids()[c.j]);
+            now.insert({static_cast<int>(key.first), static_cast<int>(key.second)});
+        }
+        for (const auto& pr : now)
+            collisions += previous.count(pr) == 0;
+        previous = std::move(now);
+        if (k % 50 == 49) {
+            const double e = sim.kinetic_energy().total() + sim.spring_energy();
+            max_dev = std::max(max_dev, std::fabs(e - e0) / e0);
+        }
     }
     EXPECT_LT(max_dev, 1e-4);
+    const double pi = 3.14159265358979323846, nu = 0.02, T = 0.01;
+    const double n = 4 * nu / pi, g = (1 - 7 * nu / 16) / ((1 - nu) * (1 - nu));
+    const double expected = 400 * n * g * std::sqrt(pi * T) * 1e5 * p.dt;
+    EXPECT_NEAR(static_cast<double>(collisions), expected, 4 * std::sqrt(expected))
+        << collisions << " collisions, Enskog " << expected;
     RecordProperty("max_relative_energy_deviation", std::to_string(max_dev));
+    RecordProperty("collisions", std::to_string(collisions));
 }
 
 TEST(Conservation, EnergyBookkeepingClosesAndConvergesAtSecondOrder) {
