@@ -249,6 +249,8 @@ Pipeline build_pipeline(const ReproduceOptions& o, const fs::path& stage_root) {
     for (double td : dem_targets)
         for (double s : s_grid)
             hydro_times.insert(std::round(100.0 * (20.0 + s * (td - 20.0))) / 100.0);
+    for (double td : dem_targets) // s = 1 (no rescaling) too
+        hydro_times.insert(td);
     const std::vector<double> ht(hydro_times.begin(), hydro_times.end());
     P.settings["hydro"] = {{"output_times", ht},
                            {"rescale_targets", dem_targets},
