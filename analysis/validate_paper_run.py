@@ -57,10 +57,13 @@ def tolerance(test, ref):
 
 
 def dem_arguments(seed):
+    """The arguments of the reproduce pipeline's DEM stages (src/cli/cmd_reproduce.cpp, full mode:
+    the same outputs, so that the same seed gives the same bits), with the seed."""
     profile_times = sorted({20.0, 60.0, 380.0} | {float(t) for t in range(100, int(T_END) + 1, 100)})
     times = "[" + ",".join(f"{t:g}" for t in profile_times) + "]"
     return ["--set", "run.threads=1", "--set", f"run.t_end={T_END:g}", "--set", f"fields.times={times}",
-            "--set", "output.snapshot_times=[]", "--set", f"fields.steady_start={T_END - 1000:g}",
+            "--set", "output.snapshot_times=[0,5,20,60,120,380,1000,2000,3000]",
+            "--set", f"fields.steady_start={T_END - 1000:g}",
             "--set", "run.checkpoint_interval=0", "--set", f"run.seed={seed}"]
 
 

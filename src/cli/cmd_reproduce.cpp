@@ -261,16 +261,16 @@ Pipeline build_pipeline(const ReproduceOptions& o, const fs::path& stage_root) {
         if (r.key == L.hydro_run) hydro_run = &r;
     const std::string hydro_dem = L.dem(hydro_run->key);
     auto add_hydro = [&](const std::string& model, const stages::Variant& chi,
-                         const stages::Variant& g) {
-        auto& h =
-            add(L.hydro(model, chi.suffix, g.suffix), "hydro",
-                "hydrodynamics (" + model + " model) from the fit of our DEM (" + hydro_run->label +
-                    ") at t = 20 [" + chi.label + ", " + g.label + "]",
-                configs / hydro_run->config,
-                {"--model", model, "--init-dem", dir(hydro_dem), "--set",
-                 "hydro.output_times=" + list_text(ht), "--set", "kinetic.dissipation=" + chi.name,
-                 "--set", "kinetic.radial_distribution=" + g.name},
-                {hydro_dem, hydro_run->collide});
+                         const stages::Variant& g, const std::vector<double>& times) {
+        auto& h = add(L.hydro(model, chi.suffix, g.suffix), "hydro",
+                      "hydrodynamics (" + model + " model) from the fit of our DEM (" +
+                          hydro_run->label + ") at t = 20 [" + chi.label + ", " + g.label + "]",
+                      configs / hydro_run->config,
+                      {"--model", model, "--init-dem", dir(hydro_dem), "--set",
+                       "hydro.output_times=" + list_text(times), "--set",
+                       "kinetic.dissipation=" + chi.name, "--set",
+                       "kinetic.radial_distribution=" + g.name},
+                      {hydro_dem, hydro_run->collide});
         h.dynamic = {{"--set kinetic.restitution=",
                       {hydro_run->collide, "summary.json", hydro_run->e_pointer}}};
         h.alternatives = {{"--integrator", "rk4"}, {"--integrator", "cvode"}};
@@ -278,7 +278,7 @@ Pipeline build_pipeline(const ReproduceOptions& o, const fs::path& stage_root) {
     const auto& g_default = L.radial_distribution.front();
     for (const auto& chi : L.dissipation)
         for (const auto& model : L.hydro_models)
-            add_hydro(model, chi, g_default);
+            add_hydro(model, chi, g_default, ht);
 
     // How much the paper's steady profile and the hydro at t = 380 move with each radial
     // distribution (issue 15; default dissipation): figure fig12 of the report.
@@ -293,7 +293,7 @@ Pipeline build_pipeline(const ReproduceOptions& o, const fs::path& stage_root) {
                     "steady theory with the paper's fitted p, tau and e (" + r.label + ") [" +
                         g.label + " g]",
                     configs / r.config, g_set);
-        add_hydro(L.g_hydro_model, chi_default, g);
+        add_hydro(L.g_hydro_model, chi_default, g, {20, 60, 380}); // the paper's times only
     }
     P.settings["dissipation_default"] = chi_default.name;
     P.settings["radial_distribution_default"] = g_default.name;

@@ -220,7 +220,9 @@ int run_steady(const SteadyOptions& o) {
         }
     } catch (const std::runtime_error& err) {
         if (dynamic_cast<const InputError*>(&err)) throw;
-        std::fprintf(stderr, "steady: %s\n", err.what());
+        const std::string why = err.what(); // the library's messages start with "steady: "
+        std::fprintf(stderr, "%s%s\n",
+                     why.rfind("steady: ", 0) == 0 ? "" : "steady: ", why.c_str());
         return 1;
     }
     write_profile(out, profile);

@@ -27,8 +27,8 @@ ModelValues model_values(const dem::DemParams& p) {
     m.contact_duration = dem::contact_duration(c, 2.0);
     m.a_factor =
         1.0 + p.system.mass * p.system.diameter * p.system.diameter / (4.0 * p.system.inertia);
-    // Sticking: w'' + 2 A (eta_t w' + k_t w) = 0 during t_d (PAPER-NOTES 2, Appendix eq. 3-14
-    // with the missing A); beta0 = -w'(t_d) / w'(0).
+    // Sticking: w'' + 2 A (eta_t w' + k_t w) = 0 during t_d (docs/paper-readings.md D6, Appendix
+    // eq. 3-14 with the missing A); beta0 = -w'(t_d) / w'(0).
     const double damp = m.a_factor * c.eta_t;
     const double b = std::sqrt(2.0 * m.a_factor * c.k_t - damp * damp);
     const double td = m.contact_duration;

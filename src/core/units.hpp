@@ -1,5 +1,5 @@
 #pragma once
-// Simulation units of granshear (PAPER-NOTES section 1).
+// Simulation units of granshear (docs/paper-readings.md U1).
 //
 //   length  sigma = 1      (particle diameter)
 //   mass    m     = 1      (particle mass)

@@ -11,7 +11,7 @@ namespace gs::dem {
 
 struct WallParams {
     bool enabled = true;        // false: periodic in y too (tests, equilibrium gas)
-    double disk_diameter = 1.0; // fixed wall disks ("bumpy" wall), PAPER-NOTES 2
+    double disk_diameter = 1.0; // fixed wall disks ("bumpy" wall), docs/paper-readings.md D10
     double disk_spacing = 1.0;  // requested centre spacing; adjusted so L_x / spacing is an integer
     double speed = 1.0;         // |U/2|: top wall moves at +speed, bottom at -speed
     double mass = 5.0e6;        // M_w in units of m

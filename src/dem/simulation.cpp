@@ -62,8 +62,8 @@ void Simulation::setup() {
         walls_[kTop].y_line = 0.5 * box_.ly;
         walls_[kBottom].target_velocity = -p_.wall.speed;
         walls_[kTop].target_velocity = p_.wall.speed;
-        // The walls start at +-U/2 (PAPER-NOTES 2: read literally, the wall relaxation time
-        // M_w / (m gamma_w) is far longer than the run).
+        // The walls start at +-U/2 (docs/paper-readings.md D11: read literally, the wall relaxation
+        // time M_w / (m gamma_w) is far longer than the run).
         for (auto& w : walls_)
             w.velocity = w.velocity_prev = w.target_velocity;
         // Bottom row shifted by half a spacing: the two walls are not mirror images.
@@ -557,7 +557,7 @@ PairRecord Simulation::pair_contact(const Access& v, std::int32_t i, std::int32_
     const double arm = 0.5 * r;
     const double dvx = v.vx(i) - v.vx(k), dvy = v.vy(i) - v.vy(k);
     const double v_n = dvx * nx + dvy * ny;
-    // c_ij . t_ij with c_ij = c_i - c_j + (sigma/2) n_ij x (w_i + w_j), PAPER-NOTES 2
+    // c_ij . t_ij with c_ij = c_i - c_j + (sigma/2) n_ij x (w_i + w_j), docs/paper-readings.md D4
     const double c_t = dvx * tx + dvy * ty - arm * (v.omega(i) + v.omega(k));
     if (!touching) { // new contact
         touching = 1;

@@ -1,8 +1,8 @@
 #pragma once
 // Sums over the particle samples that fall into one bin (slab or cell), accumulated over the
 // samples of a time window, and the coarse-grained fields they give (docs/fields.md):
-// number of centres, mean velocity u = <c> (the paper's v: the mean of c_i, PAPER-NOTES 2)
-// and the fluctuation tensor <(c - u_loc)(c - u_loc)> about the local mean velocity
+// number of centres, mean velocity u = <c> (the paper's v: the mean of c_i, docs/paper-readings.md
+// D12) and the fluctuation tensor <(c - u_loc)(c - u_loc)> about the local mean velocity
 //     u_loc(r) = u + G (r - r_bar),
 // the bin's mean plus its gradient G (from the neighbouring bins) times the distance from the
 // bin's centroid r_bar, so that a linear velocity field (rigid translation, uniform shear)

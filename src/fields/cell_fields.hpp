@@ -1,9 +1,9 @@
 #pragma once
 // 2D coarse-grained fields on sigma x sigma cells (docs/fields.md), averaged over the samples
-// of a time window: nu (centres counted, pi sigma^2/4 each, PAPER-NOTES 2), u = mean of c,
-// theta = <|c - u_loc|^2> about the cell's window mean plus its gradient (least-squares fit
+// of a time window: nu (centres counted, pi sigma^2/4 each, docs/paper-readings.md D12), u = mean
+// of c, theta = <|c - u_loc|^2> about the cell's window mean plus its gradient (least-squares fit
 // to the means of the neighbouring cells, periodic in x) times the distance from the cell's
-// centroid.  Velocities in U/2, theta = T/(U^2/8) (PAPER-NOTES 1).
+// centroid.  Velocities in U/2, theta = T/(U^2/8) (docs/paper-readings.md U1).
 #include "core/bytes.hpp"
 #include "dem/particles.hpp"
 #include "fields/bin_moments.hpp"

@@ -1,11 +1,11 @@
 #pragma once
 // 1D profiles across the channel (docs/fields.md): slabs of width ~sigma in y, averaged over
 // x and over the samples of a time window.  Per slab:
-//   nu    = (centres in the slab) (pi sigma^2/4) / (L_x w), per sample  (PAPER-NOTES 2)
-//   u     = mean velocity of the particle samples in the slab (units U/2)
-//   theta = <|c - u_loc|^2>, u_loc(y) = u + (du/dy)(y - y_bar): the slab's window mean plus
+//   nu    = (centres in the slab) (pi sigma^2/4) / (L_x w), per sample  (docs/paper-readings.md
+//   D12) u     = mean velocity of the particle samples in the slab (units U/2) theta = <|c -
+//   u_loc|^2>, u_loc(y) = u + (du/dy)(y - y_bar): the slab's window mean plus
 //           its gradient (central difference of the neighbouring slabs' means) times the
-//           distance from the slab's centroid; theta = T / (U^2/8) (PAPER-NOTES 1)
+//           distance from the slab's centroid; theta = T / (U^2/8) (docs/paper-readings.md U1)
 //   P     = kinetic part (n m <c'_a c'_b> / area) + the contact virial shared along the
 //           branch over the slabs it crosses (fields/stress.hpp), simulation units.
 // The accumulator takes the particle arrays and the contact records of one instant, so tests

@@ -15,7 +15,8 @@
 //
 // Units: simulation units (force per length, m = sigma = 1, time 2 sigma/U).  The paper's
 // dimensionless stress is P* = P / (rho_p U^2 / 4) with rho_p = 4 m / (pi sigma^2) and U = 2:
-// rho_p U^2/4 = 4/pi, so P* = (pi/4) P (PAPER-NOTES 1; eq. of state p = nu [1 + (1+e) nu g] /2).
+// rho_p U^2/4 = 4/pi, so P* = (pi/4) P (docs/paper-readings.md U1; eq. of state p = nu [1 + (1+e)
+// nu g] /2).
 #include "dem/particles.hpp"
 #include "dem/simulation.hpp"
 #include "fields/grid.hpp"

@@ -38,7 +38,7 @@ double radial_distribution_dense_second_derivative(double nu, double e);
 double radial_distribution_blend_weight(double nu);
 
 // g(nu) = g_c + (g_f - g_c) w, eq. (CS-f); evaluated as (1 - w) g_c + w g_f with 1 - w
-// computed directly, so that 0 * inf never occurs (PAPER-NOTES 3).
+// computed directly, so that 0 * inf never occurs (docs/paper-readings.md K1).
 double radial_distribution(double nu, double e);
 // dg/dnu, analytic.
 double radial_distribution_derivative(double nu, double e);

@@ -22,7 +22,7 @@ struct SteadyEquation {
     // The model's largest area fraction: where g diverges (0.82 for the paper's g).
     double max_fraction() const { return closures.g.singular_fraction(); }
 
-    // alpha(nu) = nu [1 + (1 + e) nu g] / 2  (PAPER-NOTES 5; = p(nu) of the table)
+    // alpha(nu) = nu [1 + (1 + e) nu g] / 2  (docs/paper-readings.md S1; = p(nu) of the table)
     double alpha(double nu) const;
     // F(nu) = alpha^(-3/2) [(1/2 + r d(nu^2 g)/dnu) kappa / alpha - lambda],  r = (1+e)/2
     double diffusivity(double nu) const;

@@ -46,7 +46,7 @@ struct SteadyParameters {
 };
 
 // Energy budget of one half channel (0 <= y <= Delta/2), per unit length in x, in units of
-// rho_p U^3 / 8 (PAPER-NOTES 5b).  Wall speed 1 (U/2).
+// rho_p U^3 / 8 (docs/paper-readings.md S2).  Wall speed 1 (U/2).
 struct EnergyBudget {
     double heat_in_per_wall = 0;  // -q_y(Delta/2) = -p^(3/2) F nu' at the wall
     double dissipation = 0;       // int_0^{Delta/2} chi dy (the closure's chi)

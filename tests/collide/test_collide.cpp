@@ -15,9 +15,9 @@ constexpr int kBis = static_cast<int>(collide::Frame::bisector);
 TEST(Collide, ModelValuesForThePaperParameters) {
     const dem::DemParams p; // the paper's contact parameters are the defaults
     const auto m = collide::model_values(p);
-    EXPECT_NEAR(m.e_bar, 0.8853567, 1e-6); // PAPER-NOTES 2
+    EXPECT_NEAR(m.e_bar, 0.8853567, 1e-6); // docs/paper-readings.md D5
     EXPECT_NEAR(m.a_factor, 3.0, 1e-12);
-    EXPECT_NEAR(m.beta0, 0.7821, 1e-3); // PAPER-NOTES 2 (the paper prints 0.769235)
+    EXPECT_NEAR(m.beta0, 0.7821, 1e-3); // docs/paper-readings.md D8 (the paper prints 0.769235)
     EXPECT_NEAR(m.walton_slope, 0.2 * (1 + m.e_bar) * 3, 1e-12);
     EXPECT_NEAR(m.cot_gamma_c, (1 + m.beta0) / m.walton_slope, 1e-12);
     // Walton's function is continuous at gamma_c

@@ -86,8 +86,8 @@ Collision collide(dem::DemParams p, double gamma, double speed = 2.0, double pha
 }
 
 // Walton's sticking restitution of the model: the tangential stretch obeys
-// w'' + 2 A (eta_t w' + k_t w) = 0 (PAPER-NOTES 2), A = 1 + m sigma^2 / (4 I), during the
-// normal contact time t_d = pi / sqrt(2 k_n - eta_n^2).
+// w'' + 2 A (eta_t w' + k_t w) = 0 (docs/paper-readings.md D6), A = 1 + m sigma^2 / (4 I), during
+// the normal contact time t_d = pi / sqrt(2 k_n - eta_n^2).
 double beta0_analytic(const dem::DemParams& p) {
     const auto& c = p.contact;
     const double a = 1.0 + p.system.mass * 1.0 / (4.0 * p.system.inertia);
@@ -147,7 +147,7 @@ TEST(Collision, ObliqueStickingGivesWaltonsBeta0) {
     auto p = test::few_body_params(2);
     p.contact.mu = 1e4; // never slides: the sticking branch of Walton's model
     const double beta0 = beta0_analytic(p);
-    EXPECT_NEAR(beta0, 0.7821, 1e-3); // PAPER-NOTES 2
+    EXPECT_NEAR(beta0, 0.7821, 1e-3); // docs/paper-readings.md D8
     // At the default impact speed U the line of centres turns by about U t_d / sigma during
     // the contact, which moves the measured beta by a few 1e-2 depending on the frame
     // (docs/collisions.md); at low speed the frame no longer matters and the DEM must give

@@ -1,7 +1,8 @@
 #pragma once
 // An elastic, frictionless, homogeneous gas in a periodic box (no walls): its pressure
 // measured by the slab profiles (kinetic part plus the contact virial) against the equation
-// of state p = (1/2) nu [1 + (1 + e) nu g(nu)] theta at e = 1 (PAPER-NOTES 5; kinetic/).
+// of state p = (1/2) nu [1 + (1 + e) nu g(nu)] theta at e = 1 (docs/paper-readings.md S1;
+// kinetic/).
 #include "fields/slab_profiles.hpp"
 #include "fields/stress.hpp"
 

@@ -17,7 +17,7 @@ using namespace gs::hydro::test;
 namespace {
 
 // Section V with uniform p = P_yy and tau = P_xy: theta = p / alpha(nu), alpha = p(nu) of the
-// table (PAPER-NOTES 5), du_x/dy = -2 tau / (eta theta^1/2), and the energy balance
+// table (docs/paper-readings.md S1), du_x/dy = -2 tau / (eta theta^1/2), and the energy balance
 //   dQ/dy = -2 tau^2 / (eta theta^1/2) + chi,   Q = -q_y = B(nu) dnu/dy,
 //   B = theta^3/2 [lambda - kappa alpha'/alpha]  (from q = -kappa theta^1/2 theta' - lambda
 //   theta^3/2 nu' with theta' = -theta alpha'/alpha nu'),

@@ -78,7 +78,7 @@ TEST(JenkinsRichman, TableValuesAtOnePoint) {
 
 TEST(JenkinsRichman, ElasticLimit) {
     // lambda vanishes at e = 1, and kappa reduces to kappa_0 [1/g + 3 nu + (9/4 + 8/pi) nu^2 g]
-    // with kappa_0 = sqrt(2 pi)/8 (PAPER-NOTES 3, table as printed).
+    // with kappa_0 = sqrt(2 pi)/8 (docs/paper-readings.md K3, table as printed).
     for (double nu : {0.01, 0.2, 0.5, 0.75}) {
         const auto c = jenkins_richman(nu, 1.0, {});
         EXPECT_EQ(c.lambda, 0.0);
@@ -136,7 +136,8 @@ TEST(JenkinsRichman, OutsideRangeThrows) {
 
 TEST(YoonJenkins, PaperValues) {
     EXPECT_NEAR(yoon_jenkins_restitution(0.85, 0.2), 0.798, 1e-12);
-    EXPECT_NEAR(yoon_jenkins_restitution(0.8854, 0.2), 0.836232, 1e-12); // PAPER-NOTES 2: 0.836
+    EXPECT_NEAR(yoon_jenkins_restitution(0.8854, 0.2), 0.836232,
+                1e-12); // docs/paper-readings.md D9: 0.836
     EXPECT_DOUBLE_EQ(yoon_jenkins_restitution(0.85, 0.0), 0.85);
     EXPECT_THROW(yoon_jenkins_restitution(1.5, 0.2), std::domain_error);
     EXPECT_THROW(yoon_jenkins_restitution(0.85, -0.1), std::domain_error);

@@ -32,6 +32,12 @@ TEST(ReproduceFull, DefaultPipelineWritesACompleteReportWithTheReferencesNumbers
     // The run with tangential forces against the reference (seeds 1-4; this run is seed 1).
     const json ref = gs::test::read_json_file(std::string(GRANSHEAR_SOURCE_DIR) +
                                               "/data/validate/paper_run.json");
+    // the reference was made with the settings of these DEM stages (or it is stale)
+    std::string args;
+    const auto& ra = ref["dem_arguments"];
+    for (std::size_t i = 0; i + 2 < ra.size(); ++i) // the last pair is the seed
+        args += (args.empty() ? "" : " ") + ra[i].get<std::string>();
+    ASSERT_EQ(args, m["settings"]["dem"]["arguments"].get<std::string>());
     const fs::path dem = dir / "stages" / L.dem("rot");
     const json s = json::parse(slurp(dem / "summary.json"));
     std::ifstream energy(dem / "energy.csv");

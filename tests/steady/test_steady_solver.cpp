@@ -222,7 +222,7 @@ TEST(SteadySolver, EnergyIdentityAndThePapersStresses) {
         const auto& en = r.summary.energy;
         EXPECT_LT(std::abs(en.balance_residual), 1e-9);
         EXPECT_NEAR(en.viscous_heating + en.slip_heating, en.wall_work, 1e-15);
-        // PAPER-NOTES 5b: the walls supply at most |tau| U/2 = 0.0017 per wall, but the
+        // docs/paper-readings.md S2: the walls supply at most |tau| U/2 = 0.0017 per wall, but the
         // model with the paper's fitted stresses needs ~50-120 times more heat.
         EXPECT_GT(en.heat_in_per_wall, 20 * en.wall_work);
         EXPECT_LT(en.implied_wall_loss, 0);

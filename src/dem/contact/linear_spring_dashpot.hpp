@@ -6,14 +6,14 @@
 //   tangential:  h_t = -m k_t w_t - m eta_t c_t,
 //                F_t = min(|h_t|, mu |F_n|) sign(h_t)                         paper eq. (2-2)
 //
-// Readings (PAPER-NOTES 2): the overlap is Delta = (R_i + R_j) - |x_i - x_j| (sigma is the
-// diameter, the printed 2 sigma is a typo); v_n is the normal relative velocity
-// c_ij . n_ij (n_ij from j to i, so v_n < 0 while approaching); the printed
-// min(h_t, ...) is min(|h_t|, ...).  When the Coulomb cap is active the spring stretch is
-// reset so that the spring-dashpot force equals the cap, -m k_t w_t - m eta_t c_t = F_t
-// (Cundall-Strack practice, as in LAMMPS and MercuryDPM).  The force on particle i is
-// F_n n_ij + F_t t_ij with t_ij = (-n_y, n_x); the torque on each partner is -R F_t
-// (PAPER-NOTES 2: the printed +sign makes friction accelerate slip).
+// Readings (docs/paper-readings.md D1): the overlap is Delta = (R_i + R_j) - |x_i - x_j| (sigma is
+// the diameter, the printed 2 sigma is a typo); v_n is the normal relative velocity c_ij . n_ij
+// (n_ij from j to i, so v_n < 0 while approaching); the printed min(h_t, ...) is min(|h_t|, ...).
+// When the Coulomb cap is active the spring stretch is reset so that the spring-dashpot force
+// equals the cap, -m k_t w_t - m eta_t c_t = F_t (Cundall-Strack practice, as in LAMMPS and
+// MercuryDPM).  The force on particle i is F_n n_ij + F_t t_ij with t_ij = (-n_y, n_x); the torque
+// on each partner is -R F_t (docs/paper-readings.md D4: the printed +sign makes friction accelerate
+// slip).
 //
 // The normal part and the tangential part are separate functions so that another normal
 // law (Hertz) or tangential law is one more function beside these.
@@ -112,7 +112,8 @@ inline double normal_frequency(const ContactParams& p, double reduced_mass_ratio
                       0.25 * reduced_mass_ratio * reduced_mass_ratio * p.eta_n * p.eta_n;
     return std::sqrt(w2);
 }
-// Contact duration pi / sqrt(2 k_n - eta_n^2) (for a pair), PAPER-NOTES 2 (half a period).
+// Contact duration pi / sqrt(2 k_n - eta_n^2) (for a pair), docs/paper-readings.md D6 (half a
+// period).
 inline double contact_duration(const ContactParams& p, double reduced_mass_ratio = 2.0) {
     return 3.14159265358979323846 / normal_frequency(p, reduced_mass_ratio);
 }
