@@ -12,8 +12,8 @@ WallsBoundary::WallsBoundary(const DemParams& p, double lx, double ly)
     rows[1].y_line = 0.5 * ly;
     rows[0].target_velocity = -p.wall.speed;
     rows[1].target_velocity = p.wall.speed;
-    // The walls start at +-U/2 (PAPER-NOTES 2: read literally, the wall relaxation time
-    // M_w / (m gamma_w) is far longer than the run).
+    // The walls start at +-U/2 (docs/paper-readings.md D11: read literally, the wall relaxation
+    // time M_w / (m gamma_w) is far longer than the run).
     for (auto& w : rows)
         w.velocity = w.velocity_prev = w.target_velocity;
     // Bottom row shifted by half a spacing: the two walls are not mirror images.

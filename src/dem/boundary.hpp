@@ -3,7 +3,7 @@
 // engines for the images of a pair, the minimum image, the wrapping of positions and (walls)
 // the wall contacts:
 //   WallsBoundary        the paper's channel: periodic in x, rows of fixed "bumpy" wall disks at
-//                        y = +-Delta/2 driven at +-U/2 (Section II.B, PAPER-NOTES 2);
+//                        y = +-Delta/2 driven at +-U/2 (Section II.B, docs/paper-readings.md D10);
 //   PeriodicBoundary     periodic in x and y (the homogeneous cooling state);
 //   LeesEdwardsBoundary  periodic in x; the images above and below the box are shifted in x by
 //                        +-offset and slide at +-shear_rate L_y (uniform shear flow u_x =

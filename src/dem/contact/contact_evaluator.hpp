@@ -6,11 +6,11 @@
 // through them the `collide` laboratory).  Stateless: geometry, velocities and history in,
 // forces, new history and rates out.
 //
-// Conventions (PAPER-NOTES 2, docs/dem.md): the separation d = x_i - x_j points from j to i,
-// n = d / |d|, t = (-n_y, n_x); the relative velocity of the contact point is
-// c_ij = c_i - c_j + arm n x (w_i + w_j) (for a wall disk w_j = 0), so c_t = (c_i - c_j).t -
-// arm (w_i + w_j); the force on i is F_n n + F_t t, and the torque on each partner is
-// -arm F_t (the printed + sign would make friction accelerate slip).
+// Conventions (docs/paper-readings.md D1, D4; docs/dem.md): the separation d = x_i - x_j points
+// from j to i, n = d / |d|, t = (-n_y, n_x); the relative velocity of the contact point is c_ij =
+// c_i - c_j + arm n x (w_i + w_j) (for a wall disk w_j = 0), so c_t = (c_i - c_j).t - arm (w_i +
+// w_j); the force on i is F_n n + F_t t, and the torque on each partner is -arm F_t (the printed +
+// sign would make friction accelerate slip).
 #include "dem/contact/linear_spring_dashpot.hpp"
 
 namespace gs::dem {
@@ -51,7 +51,7 @@ inline ContactForces evaluate_contact(const ContactParams& p, double dt, const C
     const double nx = g.dx / g.r, ny = g.dy / g.r; // n_ij from j to i
     const double tx = -ny, ty = nx;                // t_ij
     const double v_n = dvx * nx + dvy * ny;
-    // c_ij . t_ij with c_ij = c_i - c_j + arm n_ij x (w_i + w_j), PAPER-NOTES 2
+    // c_ij . t_ij with c_ij = c_i - c_j + arm n_ij x (w_i + w_j), docs/paper-readings.md D4
     const double c_t = dvx * tx + dvy * ty - g.arm * spin_sum;
     if (fresh) {
         h.stretch = initial_tangential_stretch(g.overlap, v_n, c_t, dt);
