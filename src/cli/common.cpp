@@ -2,6 +2,7 @@
 
 #include "core/io.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -32,6 +33,18 @@ core::Config load_config(const std::string& path, const std::vector<std::string>
 
 void prepare_output_dir(const fs::path& dir, const std::string& config_text,
                         const std::string& command, bool force) {
+    // `granshear sweep` checks every point's configuration before any run starts: with
+    // GRANSHEAR_CONFIG_CHECK set, a command that has read and validated its whole configuration
+    // stops here, before it writes anything, and lists the keys it read.
+    if (const char* check = std::getenv("GRANSHEAR_CONFIG_CHECK"); check && *check) {
+        std::string keys;
+        for (const auto& k : core::Config::keys_read_in_process())
+            keys += (keys.empty() ? "" : " ") + k;
+        std::printf("granshear-config-check: ok %s\nkeys-read: %s\n", command.c_str(),
+                    keys.c_str());
+        std::fflush(stdout);
+        std::_Exit(0);
+    }
     core::ensure_directory(dir);
     const fs::path marker = dir / ".granshear-config";
     const std::string stamp = command + " " + core::hash_hex(config_text);

@@ -125,8 +125,21 @@ const toml::node* Config::lookup(std::string_view key) const {
     return t->get(parts.back());
 }
 
+namespace {
+std::set<std::string, std::less<>>& keys_read_registry() {
+    static std::set<std::string, std::less<>> keys;
+    return keys;
+}
+} // namespace
+
 void Config::mark(std::string_view key) {
     used_.emplace(key);
+    keys_read_registry().emplace(key);
+}
+
+std::vector<std::string> Config::keys_read_in_process() {
+    const auto& k = keys_read_registry();
+    return {k.begin(), k.end()};
 }
 
 bool Config::has(std::string_view key) const {

@@ -47,6 +47,10 @@ class Config {
     std::string canonical_text() const;
     const std::string& source() const { return source_; }
 
+    // Every key any Config of this process has been asked for (found or not), sorted: what a
+    // command reads (`granshear sweep` checks that each swept key is one of them).
+    static std::vector<std::string> keys_read_in_process();
+
     // Error helper: "<source>: key '<key>': <reason>".
     [[noreturn]] void fail(std::string_view key, std::string_view reason) const;
 

@@ -1,0 +1,450 @@
+// `granshear sweep SPEC --out DIR [--jobs N] [--submit slurm]` and `granshear sweep --collect
+// DIR`: parameter studies (issue 18, docs/sweep.md).  This file reads the options and calls the
+// library: the plan (axes -> points) is src/runner/sweep_plan, the runs go through the stage
+// runner that `reproduce` uses (src/runner/stage_runner), the Slurm scripts are
+// src/runner/slurm, and the table, figures and report are analysis/sweep_report.py.
+#include "cli/common.hpp"
+#include "cli/dem_config.hpp"
+#include "cli/registry.hpp"
+#include "core/io.hpp"
+#include "runner/slurm.hpp"
+#include "runner/stage_runner.hpp"
+#include "runner/sweep_plan.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+namespace gs::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using runner::Args;
+
+struct SweepOptions {
+    std::string spec;
+    std::string out;
+    int jobs = 2;
+    std::string submit;
+    bool wait = false;
+    std::optional<std::size_t> task;
+    std::optional<std::size_t> points_per_task;
+    std::string collect;
+    bool list = false;
+    bool force = false;
+    bool no_collect = false;
+    bool quiet = false;
+};
+
+json read_json(const fs::path& f) {
+    std::ifstream in(f);
+    if (!in) return json();
+    json j = json::parse(in, nullptr, false);
+    return j.is_discarded() ? json() : j;
+}
+
+std::string read_text(const fs::path& f) {
+    std::ifstream in(f, std::ios::binary);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+// Settings of every point unless the spec gives them: a DEM run uses one thread (runs are the
+// parallelism) and writes no checkpoints (a rerun starts the point again; a checkpoint of the
+// paper's system is ~125 MB).
+toml::table command_defaults(const std::string& command) {
+    toml::table t;
+    if (command == "dem") {
+        t.insert("run.threads", 1);
+        t.insert("run.checkpoint_interval", 0);
+    }
+    return t;
+}
+
+std::string quoted_list(const std::vector<std::string>& v) {
+    std::string s;
+    for (const auto& x : v)
+        s += (s.empty() ? "'" : ", '") + x + "'";
+    return s;
+}
+
+// The result names analysis/sweep_report.py knows for `command`.
+std::vector<std::string> known_results(const std::string& python, const std::string& command) {
+    const auto r =
+        runner::run_captured({python, (source_dir() / "analysis" / "sweep_report.py").string(),
+                              "--list-results", command},
+                             {}, true);
+    if (r.exit_code != 0)
+        throw InputError(
+            fmt::format("analysis/sweep_report.py --list-results failed: {}{}", r.error, r.output));
+    std::vector<std::string> out;
+    std::istringstream ss(r.output);
+    std::string line;
+    while (std::getline(ss, line))
+        if (!line.empty()) out.push_back(line);
+    return out;
+}
+
+void check_collect_names(const runner::SweepPlan& plan, const std::string& python) {
+    const auto known = known_results(python, plan.spec.command);
+    for (const char* field : {"results", "figures"})
+        for (const auto& n : plan.spec.collect.value(field, std::vector<std::string>{})) {
+            if (n.rfind("summary:", 0) == 0) continue; // any number of summary.json
+            if (std::find(known.begin(), known.end(), n) == known.end())
+                throw InputError(fmt::format(
+                    "{}: [collect] {}: unknown result '{}' (known for {}: {}; or "
+                    "summary:/json/pointer)",
+                    plan.spec.file.string(), field, n, plan.spec.command, quoted_list(known)));
+        }
+}
+
+// Every point's configuration is read and validated by the command itself (with
+// GRANSHEAR_CONFIG_CHECK set it stops before writing anything, common.cpp) before any run
+// starts; a failure names the study, the axis and its value.  Every key the sweep sets must be
+// one the command reads.
+void check_points(const runner::SweepPlan& plan, int jobs) {
+    const auto& spec = plan.spec;
+    if (spec.command == "sweep" || spec.command == "reproduce")
+        throw InputError(fmt::format("{}: [sweep] command '{}': not a command a sweep can run",
+                                     spec.file.string(), spec.command));
+    char tmpl[] = "/tmp/granshear-sweep-check-XXXXXX";
+    const char* tmp = ::mkdtemp(tmpl);
+    if (!tmp) throw InputError("cannot create a temporary directory for the configuration checks");
+    const fs::path dir = tmp;
+    const auto self = runner::self_executable();
+    std::vector<Args> commands;
+    for (std::size_t i = 0; i < plan.points.size(); ++i) {
+        const fs::path cfg = dir / fmt::format("{}.toml", i);
+        core::write_file_atomic(cfg, plan.points[i].config_text);
+        Args a = {self.string(), spec.command, cfg.string()};
+        a.insert(a.end(), spec.args.begin(), spec.args.end());
+        a.insert(a.end(), {"--out", (dir / "never").string(), "-q"});
+        commands.push_back(a);
+    }
+    const auto results = runner::run_all_captured(commands, {"GRANSHEAR_CONFIG_CHECK=1"}, jobs);
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+
+    for (std::size_t i = 0; i < plan.points.size(); ++i) {
+        const auto& pt = plan.points[i];
+        const auto& r = results[i];
+        // which of the point's settings a message is about: an axis, a fixed setting, a seed
+        auto blame = [&](const std::string& key) {
+            for (const auto& [name, k] : pt.axis_keys.items())
+                if (k == key)
+                    return fmt::format("study '{}', {} '{}' = {}", pt.study,
+                                       name == "seed" ? "seed key" : "axis", key,
+                                       pt.parameters[name].dump());
+            if (pt.settings.contains(key))
+                return fmt::format("study '{}', setting '{}' = {}", pt.study, key,
+                                   pt.settings[key].dump());
+            return fmt::format("study '{}'", pt.study);
+        };
+        const auto ok_line = r.output.find("granshear-config-check: ok");
+        if (r.exit_code != 0 || ok_line == std::string::npos) {
+            std::string msg = r.error.empty() ? r.output : r.error;
+            const auto p = msg.find("error: ");
+            if (p != std::string::npos) msg = msg.substr(p + 7);
+            while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' '))
+                msg.pop_back();
+            if (r.exit_code == 0) msg = "the command did not check its configuration";
+            // the message names the checked copy; say which point's configuration it is
+            const std::string copy = (dir / fmt::format("{}.toml", i)).string();
+            for (auto p = msg.find(copy); p != std::string::npos; p = msg.find(copy))
+                msg.replace(p, copy.size(), "points/" + pt.stage + ".toml");
+            std::string key;
+            if (const auto k = msg.find("key '"); k != std::string::npos)
+                key = msg.substr(k + 5, msg.find('\'', k + 5) - (k + 5));
+            throw InputError(fmt::format("{}: {} (point {}): {}", spec.file.string(), blame(key),
+                                         pt.stage, msg));
+        }
+        std::set<std::string> read;
+        const auto kr = r.output.find("keys-read:");
+        if (kr != std::string::npos) {
+            std::istringstream ss(r.output.substr(kr + 10, r.output.find('\n', kr) - kr - 10));
+            std::string k;
+            while (ss >> k)
+                read.insert(k);
+        }
+        for (const auto& [key, v] : pt.settings.items())
+            if (!read.count(key))
+                throw InputError(fmt::format(
+                    "{}: {}: `granshear {}` does not read '{}' (misspelled, or a key of another "
+                    "command)",
+                    spec.file.string(), blame(key), spec.command, key));
+    }
+}
+
+// DIR holds a sweep (sweep.json) or nothing; anything else is refused without --force.
+void prepare_sweep_dir(const fs::path& out, bool force) {
+    std::error_code ec;
+    if (fs::exists(out / "sweep.json") || !fs::exists(out)) return;
+    if (!fs::is_directory(out))
+        throw InputError(fmt::format("--out {}: exists and is not a directory", out.string()));
+    if (!fs::is_empty(out, ec) && !force)
+        throw InputError(fmt::format("--out {}: holds files that are not a sweep (no sweep.json); "
+                                     "choose another --out or pass --force",
+                                     out.string()));
+}
+
+// DIR/sweep.json and DIR/points/<study>/<point>.toml (a file is rewritten only when its
+// content changes, so the inputs of finished points keep their times).
+void write_plan(const runner::SweepPlan& plan, const fs::path& out) {
+    core::ensure_directory(out);
+    for (const auto& pt : plan.points) {
+        const fs::path f = out / "points" / (pt.stage + ".toml");
+        if (fs::exists(f) && read_text(f) == pt.config_text) continue;
+        core::ensure_directory(f.parent_path());
+        core::write_file_atomic(f, pt.config_text);
+    }
+    json j = plan.to_json();
+    j["binary"] = runner::self_executable().string();
+    j["source_dir"] = source_dir().string();
+    core::write_json_atomic(out / "sweep.json", j);
+}
+
+std::vector<runner::Stage> stages_of(const runner::SweepPlan& plan, const fs::path& out,
+                                     std::size_t first, std::size_t last) {
+    std::vector<runner::Stage> stages;
+    for (std::size_t i = first; i < last; ++i) {
+        const auto& pt = plan.points[i];
+        runner::Stage s;
+        s.name = pt.stage;
+        s.command = plan.spec.command;
+        s.description = fmt::format("sweep '{}', study '{}'", plan.spec.name, pt.study);
+        s.config = out / "points" / (pt.stage + ".toml");
+        s.args = plan.spec.args;
+        s.info = {{"study", pt.study},           {"point", pt.name},
+                  {"parameters", pt.parameters}, {"axis_keys", pt.axis_keys},
+                  {"settings", pt.settings},     {"replaced", pt.replaced}};
+        stages.push_back(std::move(s));
+    }
+    return stages;
+}
+
+runner::SweepPlan make_plan(const SweepOptions& o) {
+    auto spec = runner::read_sweep_spec(o.spec);
+    return runner::expand_sweep(spec, kAlternativeKeys, command_defaults(spec.command));
+}
+
+// manifest.json of a sweep directory from its points' stage.json (after Slurm tasks, or to see
+// where a local sweep stands).  Returns {points, ok}.
+std::pair<std::size_t, std::size_t> aggregate_manifest(const fs::path& out, const json& sweep) {
+    json m;
+    m["command"] = "sweep";
+    m["name"] = sweep.value("name", "");
+    m["spec"] = sweep.value("spec", "");
+    m["plan_hash"] = sweep.value("plan_hash", "");
+    m["collected"] = runner::now_iso();
+    m["stages"] = json::object();
+    std::size_t ok = 0, n = 0;
+    for (const auto& pt : sweep["points"]) {
+        const auto stage = pt["stage"].get<std::string>();
+        json rec = read_json(out / "runs" / stage / "stage.json");
+        if (!rec.is_object()) rec = {{"status", "missing"}};
+        ok += rec.value("status", "") == "ok";
+        ++n;
+        m["stages"][stage] = rec;
+    }
+    m["points"] = n;
+    m["points_ok"] = ok;
+    core::write_json_atomic(out / "manifest.json", m);
+    return {n, ok};
+}
+
+int run_report(const fs::path& out, bool quiet) {
+    const std::string python = find_python();
+    const std::string cmd =
+        fmt::format("{} {} {}{}", python,
+                    runner::shell_quote((source_dir() / "analysis" / "sweep_report.py").string()),
+                    runner::shell_quote(out.string()), quiet ? " --quiet" : "");
+    const int sys = std::system(cmd.c_str());
+    const int rc = sys == -1 ? 1 : (WIFEXITED(sys) ? WEXITSTATUS(sys) : 1);
+    if (rc != 0)
+        std::fprintf(stderr, "sweep: error: the table could not be written (%s, exit %d)\n",
+                     cmd.c_str(), rc);
+    return rc;
+}
+
+int collect(const fs::path& out, bool quiet) {
+    const json sweep = read_json(out / "sweep.json");
+    if (!sweep.is_object() || !sweep.contains("points"))
+        throw InputError(
+            fmt::format("--collect {}: no sweep.json (not a sweep directory)", out.string()));
+    const auto [n, ok] = aggregate_manifest(out, sweep);
+    if (!quiet) std::fprintf(stderr, "sweep: %zu of %zu points finished successfully\n", ok, n);
+    const int rc = run_report(out, quiet);
+    if (rc != 0) return 1;
+    if (!quiet)
+        std::fprintf(stderr, "sweep: table %s/results.csv, report %s/report.html\n",
+                     out.string().c_str(), out.string().c_str());
+    return 0;
+}
+
+int run_sweep(const SweepOptions& o) {
+    if (!o.collect.empty()) {
+        if (!o.spec.empty() || o.task || !o.submit.empty())
+            throw InputError("--collect DIR: takes only the sweep directory (no SPEC, --task or "
+                             "--submit)");
+        return collect(fs::absolute(o.collect), o.quiet);
+    }
+    if (o.spec.empty()) throw InputError("SPEC: the sweep specification is required");
+    if (o.jobs < 1 || o.jobs > 256)
+        throw InputError(fmt::format("--jobs: must lie in [1, 256] (got {})", o.jobs));
+    if (!o.submit.empty() && o.submit != "slurm")
+        throw InputError(fmt::format("--submit: only 'slurm' is known (got '{}')", o.submit));
+    if (o.wait && o.submit.empty()) throw InputError("--wait: only with --submit slurm");
+    if (o.points_per_task && !o.task)
+        throw InputError("--points-per-task: only with --task (the array script passes both)");
+
+    auto plan = make_plan(o);
+    const fs::path out = fs::absolute(o.out.empty() ? fs::path("out") / ("sweep-" + plan.spec.name)
+                                                    : fs::path(o.out));
+    if (o.list) {
+        for (const auto& pt : plan.points)
+            std::printf("%s\n", pt.stage.c_str());
+        std::fprintf(stderr, "sweep: %zu points\n", plan.points.size());
+        return 0;
+    }
+    auto log = [&](const std::string& line) {
+        if (!o.quiet) std::fprintf(stderr, "sweep: %s\n", line.c_str());
+    };
+
+    if (o.task) {
+        // An array task: the plan must be the one that was submitted.
+        const json sweep = read_json(out / "sweep.json");
+        if (!sweep.is_object())
+            throw InputError(
+                fmt::format("--task: {}/sweep.json is missing (submit first)", out.string()));
+        if (sweep.value("plan_hash", "") != plan.hash)
+            throw InputError(fmt::format("--task: {} changed since it was submitted to {} (plan "
+                                         "hash {} there, {} now)",
+                                         plan.spec.file.string(), out.string(),
+                                         sweep.value("plan_hash", ""), plan.hash));
+        const auto per = o.points_per_task.value_or(runner::slurm_points_per_task(plan));
+        const auto [first, last] = runner::slurm_task_points(*o.task, plan.points.size(), per);
+        auto stages = stages_of(plan, out, first, last);
+        runner::RunnerOptions ro;
+        ro.out = out;
+        ro.stage_root = out / "runs";
+        ro.jobs = o.jobs;
+        ro.force = o.force;
+        ro.write_manifest = false; // array tasks run concurrently: collect writes the manifest
+        ro.log = log;
+        runner::StageRunner r(stages, ro);
+        const int failed = r.run();
+        if (r.interrupted()) return 130;
+        return failed ? 1 : 0;
+    }
+
+    // Everything is checked before anything is written or run.
+    check_points(plan, o.jobs);
+    const std::string python = o.no_collect && o.submit.empty() ? "" : find_python();
+    if (!python.empty()) check_collect_names(plan, python);
+    prepare_sweep_dir(out, o.force);
+    std::optional<runner::SlurmScripts> scripts;
+    if (!o.submit.empty()) scripts = runner::slurm_scripts(plan, runner::self_executable(), out);
+    write_plan(plan, out);
+    log(fmt::format("{} points of `granshear {}` in {}", plan.points.size(), plan.spec.command,
+                    out.string()));
+
+    if (scripts) {
+        const auto sub = runner::submit_slurm(*scripts, out, o.wait);
+        std::printf("sweep: submitted array job %s (%zu tasks, %zu points each) and collect job "
+                    "%s (afterany); scripts in %s/slurm/\n",
+                    sub.array_job.c_str(), scripts->tasks, scripts->per_task,
+                    sub.collect_job.c_str(), out.string().c_str());
+        if (!o.wait) return 0;
+        std::printf("sweep: collect job %s ended with exit code %d; table %s/results.csv\n",
+                    sub.collect_job.c_str(), sub.collect_exit_code, out.string().c_str());
+        return sub.collect_exit_code == 0 ? 0 : 1;
+    }
+
+    auto stages = stages_of(plan, out, 0, plan.points.size());
+    runner::RunnerOptions ro;
+    ro.out = out;
+    ro.stage_root = out / "runs";
+    ro.jobs = o.jobs;
+    ro.force = o.force;
+    ro.log = log;
+    ro.config_base = out;
+    ro.status_interval = 60;
+    ro.manifest_fields = {{"command", "sweep"},
+                          {"name", plan.spec.name},
+                          {"spec", plan.spec.file.string()},
+                          {"plan_hash", plan.hash},
+                          {"points", plan.points.size()}};
+    runner::StageRunner r(stages, ro);
+    const int failed = r.run();
+    std::size_t reused = 0;
+    for (const auto& s : stages)
+        reused += s.cached;
+    log(fmt::format("{} points in {:.1f} s: {} run, {} reused, {} not successful", stages.size(),
+                    r.wall_seconds(), stages.size() - reused - failed, reused, failed));
+    if (r.interrupted()) {
+        log("interrupted; rerun the same command to continue (finished points are reused)");
+        return 130;
+    }
+    if (o.no_collect) return failed ? 1 : 0;
+    const int rc = collect(out, o.quiet);
+    return rc != 0 ? rc : (failed ? 1 : 0);
+}
+
+Registrar reg(
+    "sweep",
+    "Parameter studies: every point of the SPEC's axes an ordinary run directory, on this "
+    "machine (--jobs) or a Slurm cluster (--submit slurm); a table, figures and a report",
+    [](CLI::App& sub) -> Runner {
+        auto o = std::make_shared<SweepOptions>();
+        sub.add_option("spec", o->spec, "sweep specification (TOML; docs/sweep.md)");
+        sub.add_option("--out,-o", o->out, "sweep directory (default out/sweep-<name>)");
+        sub.add_option("--jobs,-j", o->jobs,
+                       "points run concurrently, one process each (default 2; a DEM point uses "
+                       "one thread)");
+        sub.add_option("--submit", o->submit,
+                       "slurm: write DIR/slurm/array.sbatch (an sbatch --array job) and "
+                       "collect.sbatch (afterany) and submit both instead of running here");
+        sub.add_flag("--wait", o->wait, "with --submit slurm: wait until the collect job ends");
+        sub.add_option("--task", o->task,
+                       "run only array task K's points (what the Slurm array script calls)");
+        sub.add_option("--points-per-task", o->points_per_task,
+                       "with --task: points per array task (the array script passes it)");
+        sub.add_option("--collect", o->collect,
+                       "DIR: write DIR/manifest.json, results.csv, figures/ and report.html "
+                       "from the points finished so far");
+        sub.add_flag("--list", o->list, "print the points' names and exit (nothing written)");
+        sub.add_flag("--force", o->force,
+                     "rerun every point; use a --out that holds files other than a sweep");
+        sub.add_flag("--no-collect", o->no_collect, "run the points only, no table or report");
+        sub.add_flag("--quiet,-q", o->quiet, "no progress lines");
+        sub.footer(
+            "SPEC ([sweep] base, command, seeds, set, args; [[study]] tables with [[study.axis]] "
+            "key/values|range|linspace|logspace/zip/name; [collect]; [slurm]) is checked whole "
+            "before anything runs: an unknown key, an empty axis, a value of the wrong type or a "
+            "point whose configuration the command refuses stops with exit 2 naming the axis "
+            "and value.  Every point is a run directory DIR/runs/<study>/<axis=value,...>/ "
+            "(config.toml, the command's outputs, stage.json with its hash and parameters), its "
+            "input DIR/points/<study>/<point>.toml; a point whose hash (configuration, "
+            "arguments, the binary's bytes) is unchanged and that succeeded is reused, a failed "
+            "one rerun; SIGINT stops the running points (exit 130), rerun to continue.  An axis "
+            "over contact.e_bar replaces contact.eta_n of the base (and the reverse).  DEM "
+            "points get run.threads = 1 and run.checkpoint_interval = 0 unless SPEC sets them.  "
+            "Collect writes DIR/results.csv (a row per point: parameters and scalar results), "
+            "DIR/figures/ (heat maps over two axes, lines over one with the seed spread) and "
+            "DIR/report.html.  docs/sweep.md describes the format, Slurm and the outputs.");
+        return [o] { return run_sweep(*o); };
+    });
+
+} // namespace
+} // namespace gs::cli
