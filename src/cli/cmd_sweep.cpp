@@ -98,6 +98,7 @@ std::vector<std::string> known_results(const std::string& python, const std::str
 
 void check_collect_names(const runner::SweepPlan& plan, const std::string& python) {
     const auto known = known_results(python, plan.spec.command);
+    if (known.empty()) return; // a command whose results are its summary's numbers: any name
     for (const char* field : {"results", "figures"})
         for (const auto& n : plan.spec.collect.value(field, std::vector<std::string>{})) {
             if (n.rfind("summary:", 0) == 0) continue; // any number of summary.json
@@ -277,13 +278,17 @@ int run_report(const fs::path& out, bool quiet) {
     return rc;
 }
 
-int collect(const fs::path& out, bool quiet) {
+// `aggregate`: rebuild manifest.json from the points' stage.json (after Slurm array tasks); a
+// local sweep's runner has just written it.
+int collect(const fs::path& out, bool quiet, bool aggregate = true) {
     const json sweep = read_json(out / "sweep.json");
     if (!sweep.is_object() || !sweep.contains("points"))
         throw InputError(
             fmt::format("--collect {}: no sweep.json (not a sweep directory)", out.string()));
-    const auto [n, ok] = aggregate_manifest(out, sweep);
-    if (!quiet) std::fprintf(stderr, "sweep: %zu of %zu points finished successfully\n", ok, n);
+    if (aggregate) {
+        const auto [n, ok] = aggregate_manifest(out, sweep);
+        if (!quiet) std::fprintf(stderr, "sweep: %zu of %zu points finished successfully\n", ok, n);
+    }
     const int rc = run_report(out, quiet);
     if (rc != 0) return 1;
     if (!quiet)
@@ -397,7 +402,7 @@ int run_sweep(const SweepOptions& o) {
         return 130;
     }
     if (o.no_collect) return failed ? 1 : 0;
-    const int rc = collect(out, o.quiet);
+    const int rc = collect(out, o.quiet, false);
     return rc != 0 ? rc : (failed ? 1 : 0);
 }
 

@@ -233,6 +233,7 @@ SweepStudy read_study(const toml::table& t, const std::string& default_name, con
             const std::string aw = fmt::format("{}, axis '{}'", where, ax.key);
             check_keys(at, aw, {"key", "name", "zip", "values", "range", "linspace", "logspace"},
                        fail);
+            if (ax.key == spec.seed_key) fail(aw, "the seed key: give the seeds with 'seeds'");
             ax.name = get_string(at, "name", aw, ax.key.substr(ax.key.rfind('.') + 1), fail);
             if (!valid_name(ax.name) || ax.name == "seed")
                 fail(aw, fmt::format("name '{}': use letters, digits, '_', '-' and '.' (not "
@@ -260,10 +261,6 @@ SweepStudy read_study(const toml::table& t, const std::string& default_name, con
                  fmt::format("zip '{}': axis '{}' has {} values, axis '{}' has {}", ax.zip,
                              it->second->key, it->second->values.size(), ax.key, ax.values.size()));
     }
-    for (const auto& ax : st.axes)
-        if (ax.key == spec.seed_key)
-            fail(fmt::format("{}, axis '{}'", where, ax.key),
-                 "the seed key: give the seeds with 'seeds'");
     return st;
 }
 
@@ -312,9 +309,7 @@ bool erase_dotted(toml::table& root, const std::string& key) {
 } // namespace
 
 std::string value_text(const toml::node& v) {
-    std::ostringstream ss;
-    v.visit([&](const auto& x) { ss << x; });
-    return ss.str();
+    return to_json(v).dump();
 }
 
 std::string value_label(const toml::node& v) {
