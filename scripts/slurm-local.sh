@@ -3,7 +3,7 @@
 # (docs/sweep.md).  Debian's slurm-wlm and munge (scripts/install-deps.sh installs them), run
 # as root.
 #
-#   scripts/slurm-local.sh start [DIR]   start munged (unless one runs), slurmctld and slurmd;
+#   scripts/slurm-local.sh start [DIR]   start munged, slurmctld and slurmd of DIR on free ports;
 #                                        wait until the node is idle; print `export SLURM_CONF=...`
 #   scripts/slurm-local.sh stop [DIR]    stop the daemons this script started (by their pid files)
 #   scripts/slurm-local.sh status [DIR]  sinfo of the cluster
@@ -44,27 +44,45 @@ start)
     echo "export SLURM_CONF=$conf"
     exit 0
   fi
-  # munge: the credentials between the clients and the daemons
-  if ! munge -n </dev/null 2>/dev/null | unmunge >/dev/null 2>&1; then
-    [ -f /etc/munge/munge.key ] || { mungekey --create --keyfile=/etc/munge/munge.key &&
-                                     chown munge:munge /etc/munge/munge.key &&
-                                     chmod 0400 /etc/munge/munge.key; }
-    mkdir -p /run/munge /var/log/munge /var/lib/munge
-    chown munge:munge /run/munge /var/log/munge /var/lib/munge
-    runuser -u munge -- munged
-    touch "$dir/munged.ours"
-    for _ in $(seq 50); do munge -n </dev/null 2>/dev/null | unmunge >/dev/null 2>&1 && break; sleep 0.1; done
+  # munge, the credentials between the clients and the daemons: a munged of this cluster's own
+  # (its socket in DIR/munge), so that clusters of other worktrees neither share nor stop it
+  [ -f /etc/munge/munge.key ] || { mungekey --create --keyfile=/etc/munge/munge.key &&
+                                   chown munge:munge /etc/munge/munge.key &&
+                                   chmod 0400 /etc/munge/munge.key; }
+  mkdir -p "$dir/munge"
+  chown munge:munge "$dir/munge"
+  chmod 0755 "$dir/munge"
+  socket=$dir/munge/munge.socket
+  if ! alive "$dir/munge/munged.pid"; then
+    runuser -u munge -- munged --socket="$socket" --pid-file="$dir/munge/munged.pid" \
+      --log-file="$dir/munge/munged.log" --seed-file="$dir/munge/munged.seed"
   fi
+  for _ in $(seq 50); do
+    munge -S "$socket" -n </dev/null 2>/dev/null | unmunge -S "$socket" >/dev/null 2>&1 && break
+    sleep 0.1
+  done
+  # free ports unless given: two worktrees may each run a cluster
+  free_port() {
+    local p
+    for p in $(seq "$1" $(($1 + 200))); do
+      (exec 3<>"/dev/tcp/127.0.0.1/$p") 2>/dev/null || { echo "$p"; return; }
+    done
+    die "no free port from $1"
+  }
+  ctld_port=${GRANSHEAR_SLURMCTLD_PORT:-$(free_port $((20000 + RANDOM % 20000)))}
+  slurmd_port=${GRANSHEAR_SLURMD_PORT:-$(free_port $((ctld_port + 1)))}
   node=$(slurmd -C | head -n 1 | sed -E 's/^NodeName=[^ ]+/NodeName=localhost/')
   cat >"$conf" <<EOF
 # written by scripts/slurm-local.sh: a one-node cluster on localhost
 ClusterName=granshear-test
 SlurmctldHost=localhost
-SlurmctldPort=${GRANSHEAR_SLURMCTLD_PORT:-6817}
-SlurmdPort=${GRANSHEAR_SLURMD_PORT:-6818}
+SlurmctldPort=$ctld_port
+SlurmdPort=$slurmd_port
 SlurmUser=root
 SlurmdUser=root
 AuthType=auth/munge
+AuthInfo=socket=$socket
+CredType=cred/munge
 StateSaveLocation=$dir/state
 SlurmdSpoolDir=$dir/spool
 SlurmctldPidFile=$dir/slurmctld.pid
@@ -77,7 +95,9 @@ SchedulerType=sched/backfill
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core
 ReturnToService=2
-MinJobAge=30
+# never purge finished jobs: sbatch --wait then polls every 2 s (it backs off to 32 s
+# when MinJobAge allows), and dependencies always find the array job
+MinJobAge=0
 $node State=UNKNOWN
 PartitionName=debug Nodes=localhost Default=YES MaxTime=INFINITE State=UP
 EOF
@@ -95,10 +115,7 @@ EOF
 stop)
   stop_pidfile "$dir/slurmd.pid"
   stop_pidfile "$dir/slurmctld.pid"
-  if [ -f "$dir/munged.ours" ]; then
-    stop_pidfile /run/munge/munged.pid
-    rm -f "$dir/munged.ours"
-  fi
+  stop_pidfile "$dir/munge/munged.pid"
   echo "slurm-local: stopped" >&2
   ;;
 status)

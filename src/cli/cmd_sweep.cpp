@@ -13,6 +13,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <set>
@@ -297,6 +298,15 @@ int collect(const fs::path& out, bool quiet, bool aggregate = true) {
     return 0;
 }
 
+void log_summary(const std::function<void(const std::string&)>& log,
+                 const std::vector<runner::Stage>& stages, double seconds, int failed) {
+    std::size_t reused = 0;
+    for (const auto& s : stages)
+        reused += s.cached;
+    log(fmt::format("{} points in {:.1f} s: {} run, {} reused, {} not successful", stages.size(),
+                    seconds, stages.size() - reused - failed, reused, failed));
+}
+
 int run_sweep(const SweepOptions& o) {
     if (!o.collect.empty()) {
         if (!o.spec.empty() || o.task || !o.submit.empty())
@@ -322,7 +332,7 @@ int run_sweep(const SweepOptions& o) {
         std::fprintf(stderr, "sweep: %zu points\n", plan.points.size());
         return 0;
     }
-    auto log = [&](const std::string& line) {
+    const std::function<void(const std::string&)> log = [&](const std::string& line) {
         if (!o.quiet) std::fprintf(stderr, "sweep: %s\n", line.c_str());
     };
 
@@ -349,6 +359,7 @@ int run_sweep(const SweepOptions& o) {
         ro.log = log;
         runner::StageRunner r(stages, ro);
         const int failed = r.run();
+        log_summary(log, stages, r.wall_seconds(), failed);
         if (r.interrupted()) return 130;
         return failed ? 1 : 0;
     }
@@ -365,11 +376,14 @@ int run_sweep(const SweepOptions& o) {
                     out.string()));
 
     if (scripts) {
-        const auto sub = runner::submit_slurm(*scripts, out, o.wait);
+        const auto sub = runner::submit_slurm(*scripts, out, o.wait, [](const std::string& l) {
+            std::fprintf(stderr, "sweep: %s\n", l.c_str());
+        });
         std::printf("sweep: submitted array job %s (%zu tasks, %zu points each) and collect job "
                     "%s (afterany); scripts in %s/slurm/\n",
                     sub.array_job.c_str(), scripts->tasks, scripts->per_task,
                     sub.collect_job.c_str(), out.string().c_str());
+        std::fflush(stdout);
         if (!o.wait) return 0;
         std::printf("sweep: collect job %s ended with exit code %d; table %s/results.csv\n",
                     sub.collect_job.c_str(), sub.collect_exit_code, out.string().c_str());

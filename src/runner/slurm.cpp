@@ -104,20 +104,31 @@ std::string sbatch(const Args& args, bool wait, int* exit_code) {
     std::string id = r.output.substr(0, r.output.find_first_of(";\n"));
     if (exit_code) *exit_code = r.exit_code;
     if (id.empty() || id.find_first_not_of("0123456789") != std::string::npos ||
-        (!wait && r.exit_code != 0))
-        throw InputError(fmt::format("--submit slurm: `{}` failed (exit {}): {}",
-                                     shell_command(a).substr(10), r.exit_code, r.output));
+        (!wait && r.exit_code != 0)) {
+        std::string line = "sbatch";
+        for (std::size_t i = 1; i < a.size(); ++i) {
+            line += ' ';
+            line += shell_quote(a[i]);
+        }
+        throw InputError(
+            fmt::format("--submit slurm: `{}` failed (exit {}): {}", line, r.exit_code, r.output));
+    }
     return id;
 }
 } // namespace
 
-SlurmSubmission submit_slurm(const SlurmScripts& s, const fs::path& out, bool wait) {
+SlurmSubmission submit_slurm(const SlurmScripts& s, const fs::path& out, bool wait,
+                             const std::function<void(const std::string&)>& log) {
     const fs::path dir = out / "slurm";
     core::ensure_directory(dir);
     core::write_file_atomic(dir / "array.sbatch", s.array);
     core::write_file_atomic(dir / "collect.sbatch", s.collect);
     SlurmSubmission sub;
     sub.array_job = sbatch({(dir / "array.sbatch").string()}, false, nullptr);
+    if (log)
+        log(fmt::format("submitted array job {} ({} tasks, {} points each); the collect job "
+                        "follows it (afterany){}",
+                        sub.array_job, s.tasks, s.per_task, wait ? ", waiting for it" : ""));
     sub.collect_job =
         sbatch({"--dependency=afterany:" + sub.array_job, (dir / "collect.sbatch").string()}, wait,
                &sub.collect_exit_code);

@@ -6,6 +6,7 @@
 #include "runner/sweep_plan.hpp"
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <utility>
 
@@ -35,6 +36,8 @@ struct SlurmSubmission {
 // Writes DIR/slurm/array.sbatch and collect.sbatch and submits both (`sbatch --parsable`; the
 // collect job with --dependency=afterany:<array job>, and --wait when `wait`).  Throws
 // InputError naming the command and its output when sbatch fails.
-SlurmSubmission submit_slurm(const SlurmScripts& scripts, const fs::path& out, bool wait);
+// `log` gets a line once the array job is submitted (before a --wait).
+SlurmSubmission submit_slurm(const SlurmScripts& scripts, const fs::path& out, bool wait,
+                             const std::function<void(const std::string&)>& log = {});
 
 } // namespace gs::runner

@@ -210,7 +210,7 @@ SweepStudy read_study(const toml::table& t, const std::string& default_name, con
                       const SpecError& fail, bool top_level) {
     SweepStudy st;
     st.name = top_level ? default_name : get_string(t, "name", "[[study]]", default_name, fail);
-    const std::string where = top_level ? std::string("sweep") : "study '" + st.name + "'";
+    const std::string where = "study '" + st.name + "'";
     if (!top_level) check_keys(t, where, {"name", "description", "set", "seeds", "axis"}, fail);
     if (!valid_name(st.name))
         fail(where, fmt::format("name '{}': use letters, digits, '_', '-' and '.'", st.name));
