@@ -59,8 +59,8 @@ DEM_RESULTS = [
     ("sim_time", "simulated time"),
     ("wall_seconds", "wall time of the run (s; depends on the machine)"),
 ]
-MACHINE_COLUMNS = {"wall_seconds", "stage_wall_seconds", "advance_seconds", "ns_per_particle_step",
-                   "solve_seconds"}
+MACHINE_COLUMNS = {"wall_seconds", "stage_wall_seconds", "stage_cpu_seconds", "advance_seconds",
+                   "ns_per_particle_step", "solve_seconds"}
 DEM_FIGURES = ["cluster_phase", "t_cluster", "nu_centre_steady", "t_steady", "energy_steady",
                "contact_fraction", "p_wall", "tau_wall", "wall_slip"]
 DEFAULT_CLUSTER_TIMES = [380.0]
@@ -257,8 +257,9 @@ class Sweep:
             wanted = self.collect.get("results") or []
             if wanted:
                 res = {k: v for k, v in res.items() if k in wanted or k in MACHINE_COLUMNS}
-        res["stage_wall_seconds"] = rec.get("wall_seconds") if not rec.get("cached") else \
-            (rec.get("original") or {}).get("wall_seconds", rec.get("wall_seconds"))
+        for k in ("wall_seconds", "cpu_seconds"):  # of the run that made the outputs
+            res["stage_" + k] = rec.get(k) if not rec.get("cached") else \
+                (rec.get("original") or {}).get(k, rec.get(k))
         row["results"] = res
         row["message"] = rec.get("message", "")
         return row

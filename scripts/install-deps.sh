@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs what granshear needs to build, test and draw figures, from Debian's packages.
 # Idempotent: packages already present are not reinstalled; apt-get runs only if one is missing.
+# slurm-wlm and munge: the test of `granshear sweep --submit slurm` runs a real one-node cluster
+# (scripts/slurm-local.sh); granshear itself does not need them.
 set -euo pipefail
 packages=(
   build-essential cmake ninja-build git pkg-config
@@ -9,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-matplotlib
   clang clang-format
+  slurm-wlm munge
 )
 missing=()
 for p in "${packages[@]}"; do

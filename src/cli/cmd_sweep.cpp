@@ -41,6 +41,7 @@ struct SweepOptions {
     std::optional<std::size_t> task;
     std::optional<std::size_t> points_per_task;
     std::string collect;
+    std::vector<std::string> sets;
     bool list = false;
     bool force = false;
     bool no_collect = false;
@@ -124,12 +125,12 @@ void check_points(const runner::SweepPlan& plan, int jobs) {
     const char* tmp = ::mkdtemp(tmpl);
     if (!tmp) throw InputError("cannot create a temporary directory for the configuration checks");
     const fs::path dir = tmp;
-    const auto self = runner::self_executable();
+    const std::string self = "/proc/self/exe"; // this binary, even if rebuilt since it started
     std::vector<Args> commands;
     for (std::size_t i = 0; i < plan.points.size(); ++i) {
         const fs::path cfg = dir / fmt::format("{}.toml", i);
         core::write_file_atomic(cfg, plan.points[i].config_text);
-        Args a = {self.string(), spec.command, cfg.string()};
+        Args a = {self, spec.command, cfg.string()};
         a.insert(a.end(), spec.args.begin(), spec.args.end());
         a.insert(a.end(), {"--out", (dir / "never").string(), "-q"});
         commands.push_back(a);
@@ -237,6 +238,8 @@ std::vector<runner::Stage> stages_of(const runner::SweepPlan& plan, const fs::pa
 
 runner::SweepPlan make_plan(const SweepOptions& o) {
     auto spec = runner::read_sweep_spec(o.spec);
+    for (const auto& s : o.sets)
+        runner::add_sweep_override(spec, s);
     return runner::expand_sweep(spec, kAlternativeKeys, command_defaults(spec.command));
 }
 
@@ -309,7 +312,7 @@ void log_summary(const std::function<void(const std::string&)>& log,
 
 int run_sweep(const SweepOptions& o) {
     if (!o.collect.empty()) {
-        if (!o.spec.empty() || o.task || !o.submit.empty())
+        if (!o.spec.empty() || o.task || !o.submit.empty() || !o.sets.empty())
             throw InputError("--collect DIR: takes only the sweep directory (no SPEC, --task or "
                              "--submit)");
         return collect(fs::absolute(o.collect), o.quiet);
@@ -428,6 +431,9 @@ Registrar reg(
         auto o = std::make_shared<SweepOptions>();
         sub.add_option("spec", o->spec, "sweep specification (TOML; docs/sweep.md)");
         sub.add_option("--out,-o", o->out, "sweep directory (default out/sweep-<name>)");
+        sub.add_option("--set", o->sets,
+                       "key=value over every point's settings (not an axis key; repeatable), "
+                       "e.g. --set run.t_end=50 for a quick look");
         sub.add_option("--jobs,-j", o->jobs,
                        "points run concurrently, one process each (default 2; a DEM point uses "
                        "one thread)");

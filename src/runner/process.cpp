@@ -45,7 +45,7 @@ std::vector<char*> c_strings(std::vector<std::string>& v) {
 }
 
 pid_t spawn_to(const Args& argv, const fs::path& log, const std::vector<std::string>* env,
-               bool search_path, std::string& error) {
+               bool search_path, std::string& error, const std::string& exec_path = "") {
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_APPEND | O_CREAT, 0644);
@@ -56,10 +56,11 @@ pid_t spawn_to(const Args& argv, const fs::path& log, const std::vector<std::str
     std::vector<std::string> e = env ? *env : std::vector<std::string>{};
     auto cenv = c_strings(e);
     pid_t pid = -1;
-    const int rc = search_path ? posix_spawnp(&pid, a.at(0).c_str(), &fa, nullptr, cargv.data(),
-                                              env ? cenv.data() : environ)
-                               : posix_spawn(&pid, a.at(0).c_str(), &fa, nullptr, cargv.data(),
-                                             env ? cenv.data() : environ);
+    const char* prog = exec_path.empty() ? a.at(0).c_str() : exec_path.c_str();
+    const int rc =
+        search_path
+            ? posix_spawnp(&pid, prog, &fa, nullptr, cargv.data(), env ? cenv.data() : environ)
+            : posix_spawn(&pid, prog, &fa, nullptr, cargv.data(), env ? cenv.data() : environ);
     posix_spawn_file_actions_destroy(&fa);
     if (rc != 0) {
         error = std::strerror(rc);
@@ -74,8 +75,9 @@ int exit_code_of(int ws) {
     return WIFEXITED(ws) ? WEXITSTATUS(ws) : (WIFSIGNALED(ws) ? 128 + WTERMSIG(ws) : 1);
 }
 
-pid_t spawn_logged(const Args& argv, const fs::path& log, std::string& error, bool search_path) {
-    return spawn_to(argv, log, nullptr, search_path, error);
+pid_t spawn_logged(const Args& argv, const fs::path& log, std::string& error,
+                   const std::string& exec_path) {
+    return spawn_to(argv, log, nullptr, false, error, exec_path);
 }
 
 std::vector<ProcessResult> run_all_captured(const std::vector<Args>& commands,

@@ -11,11 +11,11 @@ namespace gs::runner {
 
 using Args = std::vector<std::string>;
 
-// Starts argv[0] (a path, or a name looked up in PATH when `search_path`) with argv, stdin from
-// /dev/null, stdout and stderr appended to `log` (created).  Returns the pid, or -1 with
-// `error` set (the reason, e.g. "No such file or directory").
+// Starts the program `exec_path` (argv[0] when empty) with argv, stdin from /dev/null, stdout
+// and stderr appended to `log` (created).  Returns the pid, or -1 with `error` set (the reason,
+// e.g. "No such file or directory").
 pid_t spawn_logged(const Args& argv, const std::filesystem::path& log, std::string& error,
-                   bool search_path = false);
+                   const std::string& exec_path = "");
 
 struct ProcessResult {
     int exit_code = -1; // exit status, 128 + signal, or -1 when it could not start

@@ -54,6 +54,9 @@ SlurmScripts slurm_scripts(const SweepPlan& plan, const fs::path& binary, const 
             common += "#SBATCH " + a.get<std::string>() + "\n";
     const auto cpus = sl.value("cpus_per_task", 1);
     const auto throttle = sl.value("max_parallel", 0);
+    std::string sets; // the --set options of the submission, so that the tasks plan the same
+    for (const auto& a : plan.spec.override_args)
+        sets += " --set " + shell_quote(a);
     const std::string range =
         fmt::format("0-{}{}", s.tasks - 1, throttle > 0 ? fmt::format("%{}", throttle) : "");
     s.array = fmt::format(
@@ -67,13 +70,13 @@ SlurmScripts slurm_scripts(const SweepPlan& plan, const fs::path& binary, const 
         "#SBATCH --cpus-per-task={cpus}\n"
         "#SBATCH --output={out}/slurm/task-%a.out\n"
         "{common}"
-        "exec {bin} sweep {spec} --out {outq} --task \"$SLURM_ARRAY_TASK_ID\" "
+        "exec {bin} sweep {spec}{sets} --out {outq} --task \"$SLURM_ARRAY_TASK_ID\" "
         "--points-per-task {per} --jobs 1\n",
         fmt::arg("name", plan.spec.name), fmt::arg("n", plan.points.size()),
         fmt::arg("per", s.per_task), fmt::arg("out", out.string()), fmt::arg("range", range),
         fmt::arg("cpus", cpus), fmt::arg("common", common),
         fmt::arg("bin", shell_quote(binary.string())),
-        fmt::arg("spec", shell_quote(plan.spec.file.string())),
+        fmt::arg("spec", shell_quote(plan.spec.file.string())), fmt::arg("sets", sets),
         fmt::arg("outq", shell_quote(out.string())));
     s.collect = fmt::format(
         "#!/bin/bash\n"

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 
 #include <fmt/format.h>
@@ -53,7 +54,13 @@ std::string now_iso() {
 }
 
 fs::path self_executable() {
-    return fs::read_symlink("/proc/self/exe");
+    auto p = fs::read_symlink("/proc/self/exe").string();
+    // the link of a binary rebuilt since it started reads "<path> (deleted)"
+    const std::string deleted = " (deleted)";
+    if (p.size() > deleted.size() &&
+        p.compare(p.size() - deleted.size(), deleted.size(), deleted) == 0)
+        p.resize(p.size() - deleted.size());
+    return p;
 }
 
 std::string file_hash(const fs::path& file) {
@@ -98,8 +105,11 @@ std::string stage_inputs(const Stage& s) {
 
 StageRunner::StageRunner(std::vector<Stage>& stages, RunnerOptions options)
     : stages_(stages), opt_(std::move(options)) {
+    // This process's own binary is started as /proc/self/exe: a rebuild while the stages run
+    // (the linker writes a new file) cannot slip another binary under the hash.
     self_ = opt_.executable.empty() ? self_executable() : fs::absolute(opt_.executable);
-    binary_hash_ = file_hash(self_);
+    exec_path_ = opt_.executable.empty() ? fs::path("/proc/self/exe") : self_;
+    binary_hash_ = file_hash(exec_path_);
     if (opt_.stage_root.empty()) opt_.stage_root = opt_.out / "stages";
     core::ensure_directory(opt_.out / "logs");
     core::ensure_directory(opt_.stage_root);
@@ -162,9 +172,12 @@ int StageRunner::run() {
         if (running_ == 0 && !progress) break;
         if (running_ > 0) {
             int wstatus = 0;
-            const pid_t pid = waitpid(-1, &wstatus, WNOHANG);
+            struct rusage ru {};
+            const pid_t pid = ::wait4(-1, &wstatus, WNOHANG, &ru);
             if (pid > 0) {
-                finish(pid, wstatus);
+                finish(pid, wstatus,
+                       double(ru.ru_utime.tv_sec) + 1e-6 * double(ru.ru_utime.tv_usec) +
+                           double(ru.ru_stime.tv_sec) + 1e-6 * double(ru.ru_stime.tv_usec));
             } else {
                 std::this_thread::sleep_for(std::chrono::milliseconds(100));
                 if (Clock::now() - last_status >
@@ -201,6 +214,7 @@ json StageRunner::stage_json(const Stage& s) const {
     j["cached"] = s.cached;
     j["exit_code"] = s.exit_code;
     j["wall_seconds"] = s.wall_seconds;
+    j["cpu_seconds"] = s.cpu_seconds;
     j["deps"] = s.deps;
     j["out"] = fs::relative(stage_dir(s), opt_.out).string();
     j["log"] = fs::relative(log_path(s), opt_.out).string();
@@ -281,7 +295,8 @@ bool StageRunner::try_cached(Stage& s) {
     s.finished = o.value("finished", "");
     s.original = o.contains("original") ? o["original"]
                                         : json{{"finished", o.value("finished", "")},
-                                               {"wall_seconds", o.value("wall_seconds", 0.0)}};
+                                               {"wall_seconds", o.value("wall_seconds", 0.0)},
+                                               {"cpu_seconds", o.value("cpu_seconds", 0.0)}};
     log_line(fmt::format("reuse {:<22} (inputs unchanged, hash {})", s.name, s.hash));
     return true;
 }
@@ -337,7 +352,7 @@ void StageRunner::start(Stage& s) {
         lf << "$ " << shell_command(argv) << "\n";
     }
     std::string err;
-    const pid_t pid = spawn_logged(argv, log, err);
+    const pid_t pid = spawn_logged(argv, log, err, exec_path_.string());
     if (pid < 0) {
         s.status = "failed";
         s.exit_code = -1;
@@ -352,7 +367,7 @@ void StageRunner::start(Stage& s) {
     log_line(fmt::format("start {:<22} {}", s.name, shell_command(argv)));
 }
 
-void StageRunner::finish(pid_t pid, int wstatus) {
+void StageRunner::finish(pid_t pid, int wstatus, double cpu_seconds) {
     Stage* sp = nullptr;
     for (auto& s : stages_)
         if (s.pid == pid && s.status == "running") sp = &s;
@@ -362,8 +377,12 @@ void StageRunner::finish(pid_t pid, int wstatus) {
     s.pid = -1;
     const double dt = seconds_since(s.started);
     s.wall_seconds += dt;
+    s.cpu_seconds += cpu_seconds;
     s.exit_code = exit_code_of(wstatus);
-    s.attempts.push_back({{"argv", s.argv_used}, {"exit_code", s.exit_code}, {"wall_seconds", dt}});
+    s.attempts.push_back({{"argv", s.argv_used},
+                          {"exit_code", s.exit_code},
+                          {"wall_seconds", dt},
+                          {"cpu_seconds", cpu_seconds}});
     if (s.exit_code == 0) {
         s.status = "ok";
         s.finished = now_iso();

@@ -58,6 +58,7 @@ struct Stage {
     pid_t pid = -1;
     Clock::time_point started{};
     double wall_seconds = 0;
+    double cpu_seconds = 0; // user + system time of the stage's process (all attempts)
     Args argv_used;
     std::string message;
     json attempts = json::array();
@@ -128,7 +129,7 @@ class StageRunner {
     bool try_cached(Stage& s);
     Args build_argv(const Stage& s, const Args& alt);
     void start(Stage& s);
-    void finish(pid_t pid, int wstatus);
+    void finish(pid_t pid, int wstatus, double cpu_seconds);
     void write_stage_record(const Stage& s) const;
     fs::path stage_dir(const Stage& s) const { return opt_.stage_root / s.name; }
     fs::path log_path(const Stage& s) const { return opt_.out / "logs" / (s.name + ".log"); }
@@ -136,7 +137,7 @@ class StageRunner {
 
     std::vector<Stage>& stages_;
     RunnerOptions opt_;
-    fs::path self_;
+    fs::path self_, exec_path_;
     std::string binary_hash_;
     std::map<std::string, Stage*> index_;
     int running_ = 0;

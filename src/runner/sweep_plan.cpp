@@ -449,6 +449,30 @@ SweepSpec parse_sweep_spec(std::string_view text, const fs::path& file) {
     return spec;
 }
 
+void add_sweep_override(SweepSpec& spec, const std::string& assignment) {
+    const auto eq = assignment.find('=');
+    if (eq == std::string::npos || eq == 0)
+        throw InputError(fmt::format("--set '{}': expected KEY=VALUE", assignment));
+    std::string key = assignment.substr(0, eq);
+    while (!key.empty() && key.back() == ' ')
+        key.pop_back();
+    toml::table parsed;
+    try {
+        parsed = toml::parse("v = " + assignment.substr(eq + 1));
+    } catch (const toml::parse_error&) {
+        parsed = toml::table{{"v", assignment.substr(eq + 1)}};
+    }
+    for (const auto& st : spec.studies)
+        for (const auto& ax : st.axes)
+            if (ax.key == key)
+                throw InputError(fmt::format("--set '{}': '{}' is an axis of study '{}'",
+                                             assignment, key, st.name));
+    if (key == spec.seed_key && !spec.studies.empty() && !spec.studies.front().seeds.empty())
+        throw InputError(fmt::format("--set '{}': the seeds are the SPEC's", assignment));
+    spec.overrides.insert_or_assign(key, *parsed.get("v"));
+    spec.override_args.push_back(assignment);
+}
+
 SweepPlan expand_sweep(const SweepSpec& spec, const AlternativeKeys& alternatives,
                        const toml::table& defaults) {
     SweepPlan plan;
@@ -516,6 +540,8 @@ SweepPlan expand_sweep(const SweepSpec& spec, const AlternativeKeys& alternative
                 apply(std::string(k.str()), v, "[sweep] set");
             for (auto&& [k, v] : st.set)
                 apply(std::string(k.str()), v, fmt::format("study '{}' set", st.name));
+            for (auto&& [k, v] : spec.overrides)
+                apply(std::string(k.str()), v, "--set");
             for (std::size_t g = 0; g < groups.size(); ++g)
                 for (const auto* ax : groups[g]) {
                     const auto& v = ax->values[idx[g]];
@@ -576,6 +602,7 @@ json SweepPlan::to_json() const {
     j["base"] = spec.base.string();
     j["seed_key"] = spec.seed_key;
     j["plan_hash"] = hash;
+    j["overrides"] = spec.override_args;
     j["collect"] = spec.collect;
     j["slurm"] = spec.slurm;
     j["studies"] = json::array();

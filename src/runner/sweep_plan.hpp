@@ -47,6 +47,9 @@ struct SweepSpec {
     std::vector<std::string> args; // extra arguments of the command
     std::string seed_key = "run.seed";
     toml::table set;
+    // `granshear sweep --set key=value`: over every study's settings (not over an axis)
+    toml::table overrides;
+    std::vector<std::string> override_args; // as given, for the Slurm array script
     std::vector<SweepStudy> studies;
     json collect = json::object(); // [collect]: passed to the analysis
     json slurm = json::object();   // [slurm]: partition, time, ...
@@ -76,6 +79,10 @@ using AlternativeKeys = std::vector<std::vector<std::string>>;
 // Reads SPEC; throws InputError "SPEC: <where>: <reason>" naming the key, axis or value.
 SweepSpec read_sweep_spec(const fs::path& file);
 SweepSpec parse_sweep_spec(std::string_view text, const fs::path& file);
+
+// Adds a "key=value" (value: TOML, or a bare word taken as a string) to spec.overrides; throws
+// InputError naming the assignment when it is malformed.
+void add_sweep_override(SweepSpec& spec, const std::string& assignment);
 
 // Expands the axes into points; `defaults` are settings of every point unless the spec sets the
 // key (the CLI's run.threads = 1 for dem).  Throws InputError (an unreadable base, duplicate

@@ -27,6 +27,17 @@ inline json read_json(const fs::path& f) {
     return json::parse(slurp(f));
 }
 
+// Runs a shell command line, stdout and stderr together.
+inline CliResult run_shell(const std::string& cmd) {
+    FILE* f = popen((cmd + " 2>&1").c_str(), "r");
+    std::string out;
+    char buf[4096];
+    while (std::fgets(buf, sizeof buf, f))
+        out += buf;
+    const int st = pclose(f);
+    return {WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st), out};
+}
+
 // A DEM sweep over contact.e_bar (on configs/paper.toml, which gives contact.eta_n) and seeds.
 inline std::string dem_spec(double t_end, const std::string& values = "[0.8, 0.9]",
                             const std::string& seeds = "[1, 2]", const std::string& extra = "") {
@@ -73,7 +84,9 @@ inline std::vector<std::map<std::string, std::string>> table_without_times(const
         const auto v = split(line);
         std::map<std::string, std::string> r;
         for (std::size_t i = 0; i < head.size() && i < v.size(); ++i)
-            if (head[i] != "wall_seconds" && head[i] != "stage_wall_seconds") r[head[i]] = v[i];
+            if (head[i] != "wall_seconds" && head[i] != "stage_wall_seconds" &&
+                head[i] != "stage_cpu_seconds")
+                r[head[i]] = v[i];
         rows.push_back(r);
     }
     return rows;

@@ -266,3 +266,33 @@ TEST(SweepCli, AKilledSweepResumesWithItsFinishedPointsAndEndsWithTheSameTable) 
 }
 
 } // namespace
+
+namespace {
+
+TEST(SweepCli, SetOverridesEverySettingButNotAnAxis) {
+    const auto dir = fresh_temp_dir("sweep_set");
+    const auto spec = write_spec(dir, "tiny.toml", dem_spec(2.0, "[0.8]", "[1]"));
+    const auto out = dir / "out";
+    const auto r = run_cli("sweep " + spec.string() + " --set run.t_end=1.0 --out " + out.string() +
+                           " -q --no-collect");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(read_json(out / "runs/tiny/e_bar=0.8,seed=1/summary.json")["sim_time"], 1.0);
+    EXPECT_EQ(read_json(out / "sweep.json")["overrides"][0], "run.t_end=1.0");
+    const auto bad = run_cli("sweep " + spec.string() + " --set contact.e_bar=0.5 --out " +
+                             (dir / "never").string());
+    EXPECT_EQ(bad.code, 2) << bad.output;
+    EXPECT_NE(bad.output.find("'contact.e_bar' is an axis"), std::string::npos) << bad.output;
+    EXPECT_FALSE(fs::exists(dir / "never"));
+    fs::remove_all(dir);
+}
+
+TEST(SweepCli, ReportSelfTest) {
+    const char* env = std::getenv("GRANSHEAR_PYTHON");
+    const std::string python = env ? env : "/usr/bin/python3";
+    const auto r =
+        run_shell(python + " " + GRANSHEAR_SOURCE_DIR + "/analysis/sweep_report.py --self-test");
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("sweep_report self-test: ok"), std::string::npos) << r.output;
+}
+
+} // namespace

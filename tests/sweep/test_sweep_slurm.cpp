@@ -30,15 +30,6 @@ struct Cluster {
         run_shell("bash " + kScript + " stop " + dir.string());
         ::unsetenv("SLURM_CONF");
     }
-    static CliResult run_shell(const std::string& cmd) {
-        FILE* f = popen((cmd + " 2>&1").c_str(), "r");
-        std::string out;
-        char buf[4096];
-        while (std::fgets(buf, sizeof buf, f))
-            out += buf;
-        const int st = pclose(f);
-        return {WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st), out};
-    }
 };
 
 bool have(const char* prog) {
