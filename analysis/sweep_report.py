@@ -381,7 +381,12 @@ def heatmap(S, st, result, ax_x, ax_y, path):
         title = ", ".join(f"{o['name']} = {v}" for o, v in zip(others, combo)) or "all points"
         a.set_title(title, fontsize=8)
     fig.colorbar(im, ax=[axs[0][k] for k in range(n)], shrink=0.9).set_label(result, fontsize=8)
-    fig.suptitle(f"{st['name']}: {result} (mean over seeds; n/a: no finished point or no value)",
+    note = ""
+    if result == "cluster_phase":
+        ts = sorted(S.cluster_times)
+        note = "; " + ", ".join(f"{len(ts) - k} = cluster by t = {t:g}" for k, t in enumerate(ts)) + \
+            ", 0 = none"
+    fig.suptitle(f"{st['name']}: {result} (mean over seeds; n/a: no finished point or no value{note})",
                  fontsize=9)
     fig.savefig(path, dpi=DPI)
     plt.close(fig)

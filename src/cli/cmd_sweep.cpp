@@ -11,6 +11,7 @@
 #include "runner/stage_runner.hpp"
 #include "runner/sweep_plan.hpp"
 
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <functional>
@@ -368,15 +369,18 @@ int run_sweep(const SweepOptions& o) {
     }
 
     // Everything is checked before anything is written or run.
+    const auto t_check = std::chrono::steady_clock::now();
     check_points(plan, o.jobs);
+    const double check_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_check).count();
     const std::string python = o.no_collect && o.submit.empty() ? "" : find_python();
     if (!python.empty()) check_collect_names(plan, python);
     prepare_sweep_dir(out, o.force);
     std::optional<runner::SlurmScripts> scripts;
     if (!o.submit.empty()) scripts = runner::slurm_scripts(plan, runner::self_executable(), out);
     write_plan(plan, out);
-    log(fmt::format("{} points of `granshear {}` in {}", plan.points.size(), plan.spec.command,
-                    out.string()));
+    log(fmt::format("{} points of `granshear {}` in {} (configurations checked in {:.1f} s)",
+                    plan.points.size(), plan.spec.command, out.string(), check_seconds));
 
     if (scripts) {
         const auto sub = runner::submit_slurm(*scripts, out, o.wait, [](const std::string& l) {
