@@ -23,6 +23,11 @@ using driver::FieldOptions;
 DemRunControl dem_run_control_from_config(core::Config& cfg, double dt, double box_lx,
                                           double box_ly);
 
+// Keys of which a configuration gives at most one (dem_params_from_config refuses both): a
+// sweep axis over one of them replaces the others in the base configuration (docs/sweep.md).
+inline const std::vector<std::vector<std::string>> kAlternativeKeys = {
+    {"contact.eta_n", "contact.e_bar"}};
+
 // The sections read by dem_params_from_config.
 inline const std::vector<std::string> kDemSections = {"system", "particle", "contact", "wall",
                                                       "init",   "neighbor", "run"};
