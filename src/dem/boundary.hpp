@@ -50,6 +50,15 @@ struct WallContact {
     double fn, ft, nx, ny; // last force (on the particle) and normal
 };
 
+// d made the nearest image of itself in a period l (|d| < 3 l / 2), by branches: the same
+// value as adding the image shift, without a division (the distance loops are memory-bound).
+inline void nearest_in_period(double& d, double l, double half) {
+    if (d > half)
+        d += -l;
+    else if (d < -half)
+        d += l;
+}
+
 // Sums of per-step wall observables since the last take_wall_sums().
 struct WallSums {
     std::int64_t steps = 0;
@@ -73,10 +82,7 @@ class WallsBoundary {
     // The separation x_i - x_k made the minimum image; returns the y-image of k it belongs
     // to (always 0 here).
     int min_image(double& dx, double& /*dy*/) const {
-        if (dx > half_lx_)
-            dx += -lx_;
-        else if (dx < -half_lx_)
-            dx += lx_;
+        nearest_in_period(dx, lx_, half_lx_);
         return 0;
     }
     // The velocity of the image `b` of a particle relative to the particle (x; y is 0).
@@ -123,14 +129,8 @@ class PeriodicBoundary {
         : lx_(lx), ly_(ly), half_lx_(0.5 * lx), half_ly_(0.5 * ly) {}
 
     int min_image(double& dx, double& dy) const {
-        if (dx > half_lx_)
-            dx += -lx_;
-        else if (dx < -half_lx_)
-            dx += lx_;
-        if (dy > half_ly_)
-            dy += -ly_;
-        else if (dy < -half_ly_)
-            dy += ly_;
+        nearest_in_period(dx, lx_, half_lx_);
+        nearest_in_period(dy, ly_, half_ly_);
         return 0;
     }
     static constexpr double image_velocity(int) { return 0.0; }

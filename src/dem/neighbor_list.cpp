@@ -118,10 +118,11 @@ void NeighborList::build(const std::vector<double>& x, const std::vector<double>
                 rsy.resize(grown);
             }
         };
-        // Lees-Edwards: the image of k above (below) the box is shifted by +offset (-offset)
-        // in x; shift_x holds the whole x shift at the build (the offset moves on: the
-        // engines take the minimum image with the current offset).
-        auto test_sheared = [&](std::int32_t i, const std::int32_t* cand, std::int32_t count) {
+        // Candidates k of particle i into rj/rsx/rsy from `end`, kept where k > i and within
+        // the cutoff; image(dx, dy, sx, sy) gives the image shift of the separation x_i - x_k
+        // and applies it.
+        auto test_with = [&](std::int32_t i, const std::int32_t* cand, std::int32_t count,
+                             auto&& image) {
             const double xi = x[i], yi = y[i];
             std::int32_t* __restrict oj = rj.data();
             double* __restrict osx = rsx.data();
@@ -131,12 +132,8 @@ void NeighborList::build(const std::vector<double>& x, const std::vector<double>
                 const std::int32_t k = cand[t];
                 double dx = xi - x[k];
                 double dy = yi - y[k];
-                const double sy = dy > half_ly ? -ly : (dy < -half_ly ? ly : 0.0);
-                const double so = dy > half_ly ? -box.offset : (dy < -half_ly ? box.offset : 0.0);
-                dx += so;
-                const double sx = so - lx * std::nearbyint(dx / lx);
-                dx += sx - so;
-                dy += sy;
+                double sx, sy;
+                image(dx, dy, sx, sy);
                 oj[e] = k;
                 osx[e] = sx;
                 osy[e] = sy;
@@ -144,33 +141,29 @@ void NeighborList::build(const std::vector<double>& x, const std::vector<double>
             }
             end = e;
         };
-        // Candidates k of particle i into rj/rsx/rsy from `end`, kept where k > i and within
-        // the cutoff (the image shift as in the all-pairs path: |d + s| <= l/2).
         auto test = [&](std::int32_t i, const std::int32_t* cand, std::int32_t count) {
             if (box.sheared) {
-                test_sheared(i, cand, count);
+                // Lees-Edwards: the image of k above (below) the box is shifted by +offset
+                // (-offset) in x; shift_x holds the whole x shift at the build (the offset
+                // moves on: the engines take the minimum image with the current offset).
+                test_with(i, cand, count, [&](double& dx, double& dy, double& sx, double& sy) {
+                    sy = dy > half_ly ? -ly : (dy < -half_ly ? ly : 0.0);
+                    const double so =
+                        dy > half_ly ? -box.offset : (dy < -half_ly ? box.offset : 0.0);
+                    dx += so;
+                    sx = so - lx * std::nearbyint(dx / lx);
+                    dx += sx - so;
+                    dy += sy;
+                });
                 return;
             }
-            const double xi = x[i], yi = y[i];
-            std::int32_t* __restrict oj = rj.data();
-            double* __restrict osx = rsx.data();
-            double* __restrict osy = rsy.data();
-            std::size_t e = end;
-            for (std::int32_t t = 0; t < count; ++t) {
-                const std::int32_t k = cand[t];
-                double dx = xi - x[k];
-                double dy = yi - y[k];
-                const double sx = dx > half_lx ? -lx : (dx < -half_lx ? lx : 0.0);
-                const double sy =
-                    periodic_y ? (dy > half_ly ? -ly : (dy < -half_ly ? ly : 0.0)) : 0.0;
+            // (the image shift as in the all-pairs path: |d + s| <= l/2)
+            test_with(i, cand, count, [&](double& dx, double& dy, double& sx, double& sy) {
+                sx = dx > half_lx ? -lx : (dx < -half_lx ? lx : 0.0);
+                sy = periodic_y ? (dy > half_ly ? -ly : (dy < -half_ly ? ly : 0.0)) : 0.0;
                 dx += sx;
                 dy += sy;
-                oj[e] = k;
-                osx[e] = sx;
-                osy[e] = sy;
-                e += static_cast<std::size_t>((k > i) & (dx * dx + dy * dy < cut2));
-            }
-            end = e;
+            });
         };
         constexpr std::int32_t kWidth = 16; // fixed copy width (cell_items_ is padded by it)
         std::int32_t cand[3 * 3 * kWidth + 3 * kWidth];
