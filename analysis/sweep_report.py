@@ -336,8 +336,8 @@ def facets(S, st, fixed_axes):
     for a in others:
         combos = [c + (v,) for c in combos for v in a["values"]]
     if len(combos) > 6:
-        return [], [()]
-    return others, combos
+        return [], [()], others
+    return others, combos, []
 
 
 def matches(r, others, combo, S):
@@ -346,7 +346,7 @@ def matches(r, others, combo, S):
 
 def heatmap(S, st, result, ax_x, ax_y, path):
     plt = plt_module()
-    others, combos = facets(S, st, [ax_x, ax_y])
+    others, combos, averaged = facets(S, st, [ax_x, ax_y])
     data = S.values(st, result)
     xs, ys = ax_x["values"], ax_y["values"]
     n = len(combos)
@@ -378,7 +378,8 @@ def heatmap(S, st, result, ax_x, ax_y, path):
                 txt = "n/a" if not np.isfinite(g[i, j]) else f"{g[i, j]:.3g}"
                 a.text(j, i, txt, ha="center", va="center", fontsize=7,
                        color="w" if not np.isfinite(g[i, j]) or g[i, j] < 0.5 * (vmin + vmax) else "k")
-        title = ", ".join(f"{o['name']} = {v}" for o, v in zip(others, combo)) or "all points"
+        title = ", ".join(f"{o['name']} = {v}" for o, v in zip(others, combo)) or \
+            ("averaged over " + ", ".join(o["name"] for o in averaged) if averaged else "all points")
         a.set_title(title, fontsize=8)
     fig.colorbar(im, ax=[axs[0][k] for k in range(n)], shrink=0.9).set_label(result, fontsize=8)
     note = ""
@@ -388,44 +389,70 @@ def heatmap(S, st, result, ax_x, ax_y, path):
             ", 0 = none"
     fig.suptitle(f"{st['name']}: {result} (mean over seeds; n/a: no finished point or no value{note})",
                  fontsize=9)
-    fig.savefig(path, dpi=DPI)
+    fig.savefig(path, dpi=DPI, bbox_inches="tight")
     plt.close(fig)
 
 
+def combos_of(axes):
+    combos = [()]
+    for a in axes:
+        combos = [c + (v,) for c in combos for v in a["values"]]
+    return combos
+
+
 def lines(S, st, result, ax_x, path):
+    """RESULT against one axis: a line per combination of the other axes (at most 8), split into
+    panels by the last other axis when there are more (at most 6 panels); the bars are the seed
+    range of each point, the dots the single runs.  Axes beyond that are averaged (said in the
+    title)."""
     plt = plt_module()
-    others, combos = facets(S, st, [ax_x])
-    if len(combos) > 8:
-        others, combos = [], [()]
+    others = [a for a in S.figure_axes(st) if a is not ax_x]
+    panel_axes, line_axes, averaged = [], list(others), []
+    if len(combos_of(line_axes)) > 8 and line_axes:
+        panel_axes = [line_axes.pop()]
+    while len(combos_of(line_axes)) > 8 and line_axes:
+        averaged.append(line_axes.pop())
+    if len(combos_of(panel_axes)) > 6:
+        averaged += panel_axes
+        panel_axes = []
     data = S.values(st, result)
     xs = ax_x["values"]
     numeric = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in xs)
     pos = [float(v) for v in xs] if numeric else list(range(len(xs)))
-    fig, a = plt.subplots(figsize=(5.2, 3.6))
-    for k, combo in enumerate(combos):
-        mean, lo, hi, px = [], [], [], []
-        for xv, p in zip(xs, pos):
-            vals = [v for r, v in data if axis_value(r, ax_x, S) == xv and matches(r, others, combo, S)
-                    and np.isfinite(v)]
-            if vals:
-                a.plot([p] * len(vals), vals, ".", color=f"C{k % 10}", alpha=0.5, ms=4)
-                mean.append(np.mean(vals))
-                lo.append(min(vals))
-                hi.append(max(vals))
-                px.append(p)
-        lab = ", ".join(f"{o['name']} = {v}" for o, v in zip(others, combo)) or "all points"
-        if px:
-            a.errorbar(px, mean, yerr=[np.subtract(mean, lo), np.subtract(hi, mean)], color=f"C{k % 10}",
-                       marker="o", ms=4, capsize=3, label=lab)
-    if not numeric:
-        a.set_xticks(pos, [str(v) for v in xs])
-    a.set_xlabel(label_of(ax_x), fontsize=9)
-    a.set_ylabel(result, fontsize=9)
-    a.set_title(f"{st['name']}: {result} (mean; bars: seed range; dots: single runs)", fontsize=9)
-    if len(combos) > 1:
-        a.legend(fontsize=7)
+    panels = combos_of(panel_axes)
+    fig, axs = plt.subplots(1, len(panels), figsize=(1.0 + 4.4 * len(panels), 3.6), squeeze=False,
+                            sharey=True)
+    for pi, pcombo in enumerate(panels):
+        a = axs[0][pi]
+        for k, combo in enumerate(combos_of(line_axes)):
+            mean, lo, hi, px = [], [], [], []
+            for xv, p in zip(xs, pos):
+                vals = [v for r, v in data if axis_value(r, ax_x, S) == xv and np.isfinite(v)
+                        and matches(r, line_axes, combo, S) and matches(r, panel_axes, pcombo, S)]
+                if vals:
+                    a.plot([p] * len(vals), vals, ".", color=f"C{k % 10}", alpha=0.5, ms=4)
+                    mean.append(np.mean(vals))
+                    lo.append(min(vals))
+                    hi.append(max(vals))
+                    px.append(p)
+            lab = ", ".join(f"{o['name']} = {v}" for o, v in zip(line_axes, combo)) or "all points"
+            if px:
+                a.errorbar(px, mean, yerr=[np.subtract(mean, lo), np.subtract(hi, mean)],
+                           color=f"C{k % 10}", marker="o", ms=4, capsize=3, label=lab)
+        if not numeric:
+            a.set_xticks(pos, [str(v) for v in xs])
+        a.set_xlabel(label_of(ax_x), fontsize=9)
+        if pi == 0:
+            a.set_ylabel(result, fontsize=9)
+        if panel_axes:
+            a.set_title(", ".join(f"{o['name']} = {v}" for o, v in zip(panel_axes, pcombo)), fontsize=8)
+        if len(combos_of(line_axes)) > 1 and pi == len(panels) - 1:
+            a.legend(fontsize=7)
+    avg = f"; averaged over {', '.join(o['name'] for o in averaged)}" if averaged else ""
+    fig.suptitle(f"{st['name']}: {result} (mean; bars: range over the seeds{avg}; dots: single runs)",
+                 fontsize=9)
     fig.tight_layout()
-    fig.savefig(path, dpi=DPI)
+    fig.savefig(path, dpi=DPI, bbox_inches="tight")
     plt.close(fig)
 
 

@@ -303,12 +303,17 @@ int collect(const fs::path& out, bool quiet, bool aggregate = true) {
 }
 
 void log_summary(const std::function<void(const std::string&)>& log,
-                 const std::vector<runner::Stage>& stages, double seconds, int failed) {
-    std::size_t reused = 0;
-    for (const auto& s : stages)
+                 const std::vector<runner::Stage>& stages, double seconds) {
+    std::size_t ran = 0, reused = 0, failed = 0;
+    for (const auto& s : stages) {
+        ran += s.status == "ok" && !s.cached;
         reused += s.cached;
-    log(fmt::format("{} points in {:.1f} s: {} run, {} reused, {} not successful", stages.size(),
-                    seconds, stages.size() - reused - failed, reused, failed));
+        failed += s.status == "failed";
+    }
+    const auto not_started = stages.size() - ran - reused - failed;
+    log(fmt::format("{} points in {:.1f} s: {} run, {} reused, {} failed{}", stages.size(), seconds,
+                    ran, reused, failed,
+                    not_started ? fmt::format(", {} not started", not_started) : ""));
 }
 
 int run_sweep(const SweepOptions& o) {
@@ -363,7 +368,7 @@ int run_sweep(const SweepOptions& o) {
         ro.log = log;
         runner::StageRunner r(stages, ro);
         const int failed = r.run();
-        log_summary(log, stages, r.wall_seconds(), failed);
+        log_summary(log, stages, r.wall_seconds());
         if (r.interrupted()) return 130;
         return failed ? 1 : 0;
     }
@@ -413,11 +418,7 @@ int run_sweep(const SweepOptions& o) {
                           {"points", plan.points.size()}};
     runner::StageRunner r(stages, ro);
     const int failed = r.run();
-    std::size_t reused = 0;
-    for (const auto& s : stages)
-        reused += s.cached;
-    log(fmt::format("{} points in {:.1f} s: {} run, {} reused, {} not successful", stages.size(),
-                    r.wall_seconds(), stages.size() - reused - failed, reused, failed));
+    log_summary(log, stages, r.wall_seconds());
     if (r.interrupted()) {
         log("interrupted; rerun the same command to continue (finished points are reused)");
         return 130;
