@@ -16,3 +16,7 @@ add_test(NAME ValidatePaperRun.EnergyClusterOnsetContactsAndStressesAgainstTheRe
                  --check ${PROJECT_SOURCE_DIR}/data/validate/paper_run.json --seeds 5,6,7,8 --jobs 2)
 set_tests_properties(ValidatePaperRun.EnergyClusterOnsetContactsAndStressesAgainstTheReference
                      PROPERTIES LABELS validate TIMEOUT 1800)
+# The homogeneous states: Haff's law, the uniform shear flow, the two engines under Lees-Edwards
+# (docs/homogeneous.md).
+granshear_add_test(test_validate_homogeneous SOURCES test_validate_homogeneous.cpp
+                   LIBS granshear_dem granshear_kinetic granshear_core LABEL validate)
