@@ -393,8 +393,8 @@ void RunObserver::output(dem::Simulation& sim, bool with_series) {
                  en.dissipated_tangential, en.dissipated_sliding, residual});
     if (!with_series) return;
     const auto& p = sim.params();
-    const auto b = box_state(state(sim), sim.contacts(), sim.shear_rate(), sim.image_offset(),
-                             lx_, ly_, mass_, p.system.inertia);
+    const auto b = box_state(state(sim), sim.contacts(), sim.shear_rate(), sim.image_offset(), lx_,
+                             ly_, mass_, p.system.inertia);
     const double coll = 2.0 * static_cast<double>(sim.collisions()) / static_cast<double>(n_);
     auto P = [](double v) { return fields::to_paper_stress(v); };
     series_.row({t, b.theta, 0.5 * b.theta, b.t_rot, P(b.kinetic.xx + b.contact.xx),
@@ -409,6 +409,8 @@ void RunObserver::output(dem::Simulation& sim, bool with_series) {
     b_pyy_.push_back(b.kinetic.yy + b.contact.yy);
     b_coll_.push_back(coll);
     b_work_.push_back(w);
+    b_diss_.push_back(en.dissipated());
+    b_energy_.push_back(ke.total() + u);
 }
 
 void RunObserver::commit() {
@@ -522,6 +524,24 @@ json RunObserver::summary(const dem::Simulation& sim) const {
         box["collision_frequency"] = number((cw.back() - cw.front()) / span);
     }
     box["collisions_per_disk"] = b_coll_.empty() ? 0.0 : b_coll_.back();
+    // The energy budget per unit time over the window, block-averaged: the power of the
+    // sliding boundary (-shear_rate A P_xy), the dissipation rate and the rate of change of
+    // E_kin + E_spring (their difference closes the budget, docs/dem.md).
+    {
+        const auto we = window(b_energy_), wd = window(b_diss_);
+        std::vector<double> power, dissipation, change;
+        for (std::size_t k = 1; k < tw.size(); ++k) {
+            const double h = tw[k] - tw[k - 1];
+            power.push_back((ww[k] - ww[k - 1]) / h);
+            dissipation.push_back((wd[k] - wd[k - 1]) / h);
+            change.push_back((we[k] - we[k - 1]) / h);
+        }
+        box["energy_budget_rates"] = {
+            {"boundary_power", estimate_json(fields::block_average(power, nb))},
+            {"dissipation_rate", estimate_json(fields::block_average(dissipation, nb))},
+            {"energy_change_rate", estimate_json(fields::block_average(change, nb))},
+            {"unit", "energy per unit time, simulation units (the whole box)"}};
+    }
     box["nu"] = p.system.area_fraction;
     box["shear_rate"] = rate;
     // The kinetic theory for this box (kinetic/homogeneous_states.hpp): with e the normal
@@ -613,10 +633,12 @@ void RunObserver::save(core::ByteWriter& w) const {
     }
     for (const auto& b : steady_blocks_)
         b.save(w);
-    for (const auto* v :
-         {&s_contact_, &s_contact_mobile_, &s_multibody_, &s_contacts_, &s_coordination_,
-          &s_tau_[0], &s_tau_[1], &s_p_[0], &s_p_[1], &s_tau_bulk_, &s_p_bulk_, &b_t_, &b_theta_,
-          &b_trot_, &b_pxx_, &b_pxy_, &b_pyy_, &b_coll_, &b_work_})
+    for (const auto* v : {&s_contact_,      &s_contact_mobile_, &s_multibody_, &s_contacts_,
+                          &s_coordination_, &s_tau_[0],         &s_tau_[1],    &s_p_[0],
+                          &s_p_[1],         &s_tau_bulk_,       &s_p_bulk_,    &b_t_,
+                          &b_theta_,        &b_trot_,           &b_pxx_,       &b_pxy_,
+                          &b_pyy_,          &b_coll_,           &b_work_,      &b_diss_,
+                          &b_energy_})
         w.vec(*v);
     w.pod(wall_pending_);
     w.pod(stress_pending_);
@@ -637,9 +659,12 @@ void RunObserver::load(core::ByteReader& r) {
     }
     for (auto& b : steady_blocks_)
         b.load(r);
-    for (auto* v : {&s_contact_, &s_contact_mobile_, &s_multibody_, &s_contacts_, &s_coordination_,
-                    &s_tau_[0], &s_tau_[1], &s_p_[0], &s_p_[1], &s_tau_bulk_, &s_p_bulk_, &b_t_,
-                    &b_theta_, &b_trot_, &b_pxx_, &b_pxy_, &b_pyy_, &b_coll_, &b_work_})
+    for (auto* v : {&s_contact_,      &s_contact_mobile_, &s_multibody_, &s_contacts_,
+                    &s_coordination_, &s_tau_[0],         &s_tau_[1],    &s_p_[0],
+                    &s_p_[1],         &s_tau_bulk_,       &s_p_bulk_,    &b_t_,
+                    &b_theta_,        &b_trot_,           &b_pxx_,       &b_pxy_,
+                    &b_pyy_,          &b_coll_,           &b_work_,      &b_diss_,
+                    &b_energy_})
         r.vec(*v);
     r.pod(wall_pending_);
     r.pod(stress_pending_);

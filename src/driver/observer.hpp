@@ -89,7 +89,8 @@ class RunObserver {
     std::vector<double> s_contact_, s_contact_mobile_, s_multibody_, s_contacts_, s_coordination_;
     std::vector<double> s_tau_[2], s_p_[2], s_tau_bulk_, s_p_bulk_;
     std::vector<double> b_t_, b_theta_, b_trot_, b_pxx_, b_pxy_, b_pyy_, b_coll_, b_work_;
-    dem::Particles box_state_; // (a copy for the boxes, reused)
+    std::vector<double> b_diss_, b_energy_; // dissipated so far, E_kin + E_spring
+    dem::Particles box_state_;              // (a copy for the boxes, reused)
 };
 
 } // namespace gs::driver
