@@ -265,8 +265,9 @@ Registrar reg(
                        "(repeatable)");
         sub.add_option("--p", o->p,
                        "normal stress p = P_yy in rho_p U^2/4 (default steady.pressure, 0.1)");
-        sub.add_option("--tau", o->tau,
-                       "shear stress tau = P_yx (default steady.shear_stress, -0.0017)");
+        sub.add_option(
+            "--tau", o->tau,
+            "shear stress tau = P_yx (default steady.shear_stress, the paper's fitted tau)");
         sub.add_option("--epsilon", o->epsilon,
                        "epsilon = (tau/p)^2 instead of tau; tau = -p sqrt(epsilon) "
                        "(default steady.epsilon, unset)");
@@ -275,10 +276,10 @@ Registrar reg(
                      "and tau (steady.boundary = \"johnson_jackson\")");
         sub.add_option("--phi", o->phi,
                        "wall roughness phi of eq. (8.4) (default johnson_jackson.roughness, "
-                       "the paper's 0.20)");
+                       "the paper's)");
         sub.add_option("--Phi", o->Phi,
                        "wall hardness Phi of eq. (8.7) (default johnson_jackson.hardness, the "
-                       "paper's 0.24)");
+                       "paper's)");
         sub.add_option("--fit", o->fit,
                        "fit p and tau to a measured profile: CSV with columns y, nu, theta, u_x "
                        "(optional nu_err, theta_err, u_x_err); --p/--tau are the start values "

@@ -13,14 +13,14 @@
 
 namespace gs::cli {
 
-// kinetic.restitution (default: the paper's e = 0.798), in [0, 1].
+// kinetic.restitution (default: the paper's e, data/paper_values.json), in [0, 1].
 double restitution_from_config(core::Config& cfg);
 
 // kinetic.radial_distribution: "volfson" (the paper's eq. CS-f, default), "henderson",
 // "torquato"; kinetic.dissipation: "jenkins_richman" (default) or "printed".
 kinetic::Closures closures_from_config(core::Config& cfg);
 
-// [johnson_jackson] roughness (phi, default the paper's 0.20), hardness (Phi, 0.24),
+// [johnson_jackson] roughness (phi, default the paper's), hardness (Phi, the paper's),
 // prefactor (c of eqs. 8.4, 8.7, default pi/4).  The section is named after the physics; the
 // DEM's [wall] section is the wall's geometry and motion (docs/hydro.md says why the names
 // differ).  The keys these replaced (steady.roughness, steady.hardness, hydro.roughness,

@@ -15,7 +15,7 @@ namespace gs::hydro {
 struct HydroParameters {
     HydroModel model = HydroModel::full;
     HydroGrid grid;          // Delta = 180, h = 1 (181 nodes) for the paper
-    ModelParameters physics; // e = 0.798, phi = 0.20, Phi = 0.24
+    ModelParameters physics; // the paper's e, phi, Phi by default (data/paper_values.json)
     IntegratorSettings integrator;
     double start_time = 20.0; // time of the initial condition (the paper fits DEM at t = 20)
     std::vector<double> output_times{20.0, 60.0, 380.0};

@@ -1,6 +1,7 @@
 #pragma once
 // Yoon-Jenkins renormalized restitution for rough 2D disks, eq. (e_eff):
-// e = e_bar - mu + 2 mu^2 (1 + e_bar).  0.798 for e_bar = 0.85, mu = 0.2 (the paper's value).
+// e = e_bar - mu + 2 mu^2 (1 + e_bar): the paper's e from its e_bar and mu
+// (data/paper_values.json; docs/paper-readings.md D9).
 // Without tangential forces (mu = 0) it returns e_bar.
 
 namespace gs::kinetic {

@@ -2,6 +2,7 @@
 // columns the hydro solver reads, 2D fields, the steady profile with errors, stress.csv,
 // contacts.csv and the summary keys; bad [fields] input names the key and exits with 2.
 #include "cli_runner.hpp"
+#include "core/paper_values.hpp"
 
 #include <gtest/gtest.h>
 
@@ -60,7 +61,8 @@ TEST(CliFields, ShortRunWritesProfilesFieldsStressAndContacts) {
     for (auto key : {"contact_fraction", "multibody_fraction", "contact_statistics",
                      "steady_stress", "fields", "n_particles", "final_energy"})
         EXPECT_TRUE(j.contains(key)) << key;
-    EXPECT_DOUBLE_EQ(j["contact_statistics"]["contact_fraction_paper"].get<double>(), 0.01014);
+    EXPECT_DOUBLE_EQ(j["contact_statistics"]["contact_fraction_paper"].get<double>(),
+                     gs::paper::contact_fraction);
     fs::remove_all(out);
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 // Shared set-ups of the hydro tests: the paper's channel (Delta = 180, nu_bar = 0.121,
-// e = 0.798, phi = 0.20, Phi = 0.24) on a grid of spacing h.
+// the paper's e, phi, Phi: the defaults) on a grid of spacing h.
 #include "hydro/hydro_solver.hpp"
 #include "hydro/initial_profile.hpp"
 

@@ -1,5 +1,6 @@
 // `granshear hydro` end to end: help, outputs, the DEM fit, input errors, instability exit.
 #include "core/io.hpp"
+#include "core/paper_values.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -8,6 +9,7 @@
 #include <iomanip>
 #include <string>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -37,10 +39,11 @@ void write(const fs::path& p, const std::string& s) {
 nlohmann::json read_json(const fs::path& p) {
     return nlohmann::json::parse(slurp(p));
 }
-const char* small_config = "[system]\nchannel_width = 40\narea_fraction = 0.121\n"
-                           "[kinetic]\nrestitution = 0.798\n"
-                           "[hydro]\ngrid_spacing = 1.0\noutput_times = [20, 30]\n"
-                           "init_shear = 0.0\n";
+const std::string small_config = "[system]\nchannel_width = 40\narea_fraction = 0.121\n"
+                                 "[kinetic]\nrestitution = " +
+                                 fmt::format("{}", gs::paper::restitution) +
+                                 "\n[hydro]\ngrid_spacing = 1.0\noutput_times = [20, 30]\n"
+                                 "init_shear = 0.0\n";
 } // namespace
 
 TEST(CliHydro, HelpDocumentsEveryOption) {

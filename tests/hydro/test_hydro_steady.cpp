@@ -1,5 +1,6 @@
 // Steady states of the 1D hydrodynamics: consistency with the steady-state theory of Section V
 // (solved here by an independent shooting method), grid convergence, and the simplified model.
+#include "core/paper_values.hpp"
 #include "hydro_test_support.hpp"
 
 #include "kinetic/jenkins_richman.hpp"
@@ -113,7 +114,7 @@ TEST(HydroSteady, FullModelMatchesSteadyStateTheoryForItsOwnStresses) {
         EXPECT_LT(s.p_xy_spread, 1e-8 * std::abs(s.p_xy_mean));
         const auto& d = r.profiles.back().profile;
         const int n = static_cast<int>(d.y.size()) - 1; // 180 intervals, centre node n/2
-        SteadyTheory th{s.p_yy_mean, s.p_xy_mean, 0.798};
+        SteadyTheory th{s.p_yy_mean, s.p_xy_mean, gs::paper::restitution};
         th.chi_factor = form == gs::kinetic::DissipationModel::printed ? 1.0 : 2.0;
         const std::vector<double> upper(d.nu.begin() + n / 2, d.nu.end()); // y = 0 .. 90
         double hydro_half_mass = 0.0;

@@ -2,6 +2,7 @@
 // against its closed form, its low-density limit and its derivatives; the two forms of the
 // collisional dissipation against an independent numerical evaluation of the Enskog energy
 // loss of hard disks (docs/kinetic.md derives it in closed form).
+#include "core/paper_values.hpp"
 #include "finite_difference.hpp"
 #include "kinetic/closures.hpp"
 #include "kinetic/jenkins_richman.hpp"
@@ -46,10 +47,11 @@ std::vector<double> fractions(const RadialDistribution& g) {
 TEST(Closures, HendersonIsItsClosedForm) {
     const RadialDistribution g{RadialDistributionModel::henderson};
     for (double nu : {1e-6, 0.05, 0.121, 0.3, 0.6, 0.85, 0.95})
-        EXPECT_NEAR(g.value(nu, 0.798), henderson_closed_form(nu),
+        EXPECT_NEAR(g.value(nu, gs::paper::restitution), henderson_closed_form(nu),
                     1e-14 * henderson_closed_form(nu));
     // it is the g_c of the paper's blend, which dominates below the blend
-    EXPECT_NEAR(g.value(0.3, 0.798), RadialDistribution{}.value(0.3, 0.798), 1e-12);
+    EXPECT_NEAR(g.value(0.3, gs::paper::restitution),
+                RadialDistribution{}.value(0.3, gs::paper::restitution), 1e-12);
     EXPECT_EQ(g.singular_fraction(), 1.0);
 }
 
@@ -81,9 +83,10 @@ TEST(Closures, EveryRadialDistributionHasTheHardDiskLowDensityLimit) {
         const RadialDistribution g{m};
         for (double nu : {1e-9, 1e-7, 1e-5}) {
             // second order: 34/16 nu; rounding of g - 1: 2.2e-16/nu
-            EXPECT_NEAR((g.value(nu, 0.798) - 1) / nu, 25.0 / 16, 3 * nu + 5e-16 / nu)
+            EXPECT_NEAR((g.value(nu, gs::paper::restitution) - 1) / nu, 25.0 / 16,
+                        3 * nu + 5e-16 / nu)
                 << to_string(m);
-            EXPECT_NEAR(g.derivative(nu, 0.798), 25.0 / 16, 1e-3) << to_string(m);
+            EXPECT_NEAR(g.derivative(nu, gs::paper::restitution), 25.0 / 16, 1e-3) << to_string(m);
         }
     }
 }
@@ -91,7 +94,7 @@ TEST(Closures, EveryRadialDistributionHasTheHardDiskLowDensityLimit) {
 TEST(Closures, DerivativesOfEveryRadialDistributionMatchFiniteDifferences) {
     for (auto m : kModels) {
         const RadialDistribution g{m};
-        for (double e : {0.798, 1.0}) {
+        for (double e : {gs::paper::restitution, 1.0}) {
             for (double nu : fractions(g)) {
                 const double h = step(nu, g);
                 if (h <= 0) continue;

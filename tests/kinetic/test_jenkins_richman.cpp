@@ -1,3 +1,4 @@
+#include "core/paper_values.hpp"
 #include "finite_difference.hpp"
 #include "kinetic/jenkins_richman.hpp"
 #include "kinetic/radial_distribution.hpp"
@@ -33,7 +34,7 @@ const char* names[] = {"p", "xi", "eta", "kappa", "lambda"};
 } // namespace
 
 TEST(JenkinsRichman, DerivativesMatchFiniteDifference) {
-    for (double e : {0.798, 0.3, 1.0}) {
+    for (double e : {gs::paper::restitution, 0.3, 1.0}) {
         for (double nu = 0.001; nu <= 0.81; nu += (nu < 0.1 ? 0.003 : 0.0071)) {
             const double h = fd_step(nu);
             const auto an = jenkins_richman_derivative(nu, e, {});
@@ -53,7 +54,7 @@ TEST(JenkinsRichman, DerivativesMatchFiniteDifference) {
 
 TEST(JenkinsRichman, TableValuesAtOnePoint) {
     // Independent evaluation of the table at nu = 0.3, e = 0.798 from g alone.
-    const double nu = 0.3, e = 0.798;
+    const double nu = 0.3, e = gs::paper::restitution;
     const double g = radial_distribution(nu, e);
     const double dg = radial_distribution_derivative(nu, e);
     const auto c = jenkins_richman(nu, e, {});
@@ -96,7 +97,7 @@ TEST(JenkinsRichman, DiluteLimit) {
     // nu -> 0: p -> nu/2 (ideal gas), eta -> sqrt(pi/2)/(7 - 3e), kappa -> sqrt(2
     // pi)/((1+e)(19-15e)), xi -> 0, and lambda -> -sqrt(pi/2) 3e(1-e)/(16(19-15e)) * 8 (since 4/g
     // -> 4, (2g+nu g')->2).
-    const double e = 0.798, nu = 1e-9;
+    const double e = gs::paper::restitution, nu = 1e-9;
     const auto c = jenkins_richman(nu, e, {});
     EXPECT_NEAR(c.p / nu, 0.5, 1e-8);
     EXPECT_NEAR(c.eta, std::sqrt(pi / 2) / (7 - 3 * e), 1e-8);
@@ -110,7 +111,7 @@ TEST(JenkinsRichman, DissipationIsTwiceOneMinusEXiWithoutCompression) {
     // = 2 (1 - e) xi theta^(3/2); the printed form is half of it (docs/kinetic.md).
     const Closures printed{{}, Dissipation{DissipationModel::printed}};
     for (double nu : {0.05, 0.4, 0.79}) {
-        const double e = 0.798, theta = 2.3;
+        const double e = gs::paper::restitution, theta = 2.3;
         const double chi = collisional_dissipation(nu, theta, 0.0, e, {});
         const double xi = jenkins_richman(nu, e, {}).xi;
         EXPECT_NEAR(chi, 2 * (1 - e) * xi * std::pow(theta, 1.5), 1e-13 * chi);
@@ -128,14 +129,15 @@ TEST(JenkinsRichman, DissipationIsTwiceOneMinusEXiWithoutCompression) {
 }
 
 TEST(JenkinsRichman, OutsideRangeThrows) {
-    EXPECT_THROW(jenkins_richman(0.0, 0.798, {}), std::domain_error);
-    EXPECT_THROW(jenkins_richman(0.83, 0.798, {}), std::domain_error);
-    EXPECT_THROW(jenkins_richman_derivative(0.82, 0.798, {}), std::domain_error);
-    EXPECT_THROW(collisional_dissipation_coefficient(-1.0, 0.798, {}), std::domain_error);
+    EXPECT_THROW(jenkins_richman(0.0, gs::paper::restitution, {}), std::domain_error);
+    EXPECT_THROW(jenkins_richman(0.83, gs::paper::restitution, {}), std::domain_error);
+    EXPECT_THROW(jenkins_richman_derivative(0.82, gs::paper::restitution, {}), std::domain_error);
+    EXPECT_THROW(collisional_dissipation_coefficient(-1.0, gs::paper::restitution, {}),
+                 std::domain_error);
 }
 
 TEST(YoonJenkins, PaperValues) {
-    EXPECT_NEAR(yoon_jenkins_restitution(0.85, 0.2), 0.798, 1e-12);
+    EXPECT_NEAR(yoon_jenkins_restitution(0.85, 0.2), gs::paper::restitution, 1e-12);
     EXPECT_NEAR(yoon_jenkins_restitution(0.8854, 0.2), 0.836232,
                 1e-12); // docs/paper-readings.md D9: 0.836
     EXPECT_DOUBLE_EQ(yoon_jenkins_restitution(0.85, 0.0), 0.85);

@@ -1,3 +1,4 @@
+#include "core/paper_values.hpp"
 #include "finite_difference.hpp"
 #include "kinetic/radial_distribution.hpp"
 
@@ -27,7 +28,7 @@ std::vector<double> sample_fractions() {
 } // namespace
 
 TEST(RadialDistribution, DerivativeMatchesFiniteDifference) {
-    for (double e : {0.798, 0.5, 1.0}) {
+    for (double e : {gs::paper::restitution, 0.5, 1.0}) {
         for (double nu : sample_fractions()) {
             const double h = fd_step(nu);
             const double fd =
@@ -40,7 +41,7 @@ TEST(RadialDistribution, DerivativeMatchesFiniteDifference) {
 }
 
 TEST(RadialDistribution, SecondDerivativeMatchesFiniteDifference) {
-    for (double e : {0.798, 1.0}) {
+    for (double e : {gs::paper::restitution, 1.0}) {
         for (double nu : sample_fractions()) {
             const double h = fd_step(nu);
             const double fd = five_point_derivative(
@@ -57,15 +58,16 @@ TEST(RadialDistribution, SecondDerivativeMatchesFiniteDifference) {
 TEST(RadialDistribution, DiluteLimitIsOne) {
     // g -> 1 as nu -> 0 with slope g_c'(0) = 25/16 (the g_f tail is suppressed by ~e^-63).
     for (double nu : {1e-12, 1e-8, 1e-5}) {
-        EXPECT_NEAR(radial_distribution(nu, 0.798), 1.0 + 25.0 / 16.0 * nu, 1e-9);
-        EXPECT_TRUE(std::isfinite(radial_distribution_derivative(nu, 0.798)));
-        EXPECT_TRUE(std::isfinite(radial_distribution_second_derivative(nu, 0.798)));
+        EXPECT_NEAR(radial_distribution(nu, gs::paper::restitution), 1.0 + 25.0 / 16.0 * nu, 1e-9);
+        EXPECT_TRUE(std::isfinite(radial_distribution_derivative(nu, gs::paper::restitution)));
+        EXPECT_TRUE(
+            std::isfinite(radial_distribution_second_derivative(nu, gs::paper::restitution)));
     }
-    EXPECT_NEAR(radial_distribution_derivative(1e-9, 0.798), 25.0 / 16.0, 1e-6);
+    EXPECT_NEAR(radial_distribution_derivative(1e-9, gs::paper::restitution), 25.0 / 16.0, 1e-6);
 }
 
 TEST(RadialDistribution, BlendAroundNu0) {
-    const double e = 0.798;
+    const double e = gs::paper::restitution;
     // At nu_0 the logistic weight is 1/2: g is the mean of g_c and g_f.
     const double nu0 = blend_centre_fraction;
     EXPECT_DOUBLE_EQ(radial_distribution_blend_weight(nu0), 0.5);
@@ -93,14 +95,17 @@ TEST(RadialDistribution, BlendAroundNu0) {
 TEST(RadialDistribution, OutsideRangeThrows) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     for (double nu : {0.0, -0.1, close_packing_fraction, 0.9, 1.0, nan}) {
-        EXPECT_THROW(radial_distribution(nu, 0.798), std::domain_error) << nu;
-        EXPECT_THROW(radial_distribution_derivative(nu, 0.798), std::domain_error) << nu;
-        EXPECT_THROW(radial_distribution_second_derivative(nu, 0.798), std::domain_error) << nu;
+        EXPECT_THROW(radial_distribution(nu, gs::paper::restitution), std::domain_error) << nu;
+        EXPECT_THROW(radial_distribution_derivative(nu, gs::paper::restitution), std::domain_error)
+            << nu;
+        EXPECT_THROW(radial_distribution_second_derivative(nu, gs::paper::restitution),
+                     std::domain_error)
+            << nu;
     }
     EXPECT_THROW(radial_distribution(0.3, 1.2), std::domain_error);
     EXPECT_THROW(radial_distribution(0.3, -0.1), std::domain_error);
     try {
-        radial_distribution(0.9, 0.798);
+        radial_distribution(0.9, gs::paper::restitution);
         FAIL();
     } catch (const std::domain_error& err) {
         EXPECT_NE(std::string(err.what()).find("0.82"), std::string::npos) << err.what();

@@ -1,5 +1,6 @@
 // The Johnson-Jackson wall closure, eqs. (8.4), (8.6), (8.7): signs and identities, for each
 // radial distribution (the closure's g enters through Omega = nu g theta^(1/2)).
+#include "core/paper_values.hpp"
 #include "kinetic/radial_distribution.hpp"
 #include "kinetic/wall_conditions.hpp"
 
@@ -11,8 +12,8 @@
 using namespace gs::kinetic;
 
 TEST(JohnsonJackson, ForceOpposesSlipAndEnergyIdentitiesHold) {
-    JohnsonJacksonWall wall{0.2, 0.24, std::numbers::pi / 4};
-    const double e = 0.798;
+    JohnsonJacksonWall wall{gs::paper::roughness, gs::paper::hardness, std::numbers::pi / 4};
+    const double e = gs::paper::restitution;
     for (auto model : {RadialDistributionModel::volfson, RadialDistributionModel::henderson,
                        RadialDistributionModel::torquato})
         for (double uw : {1.0, -1.0}) {
@@ -24,13 +25,15 @@ TEST(JohnsonJackson, ForceOpposesSlipAndEnergyIdentitiesHold) {
                 EXPECT_NEAR(x.collision_frequency, omega, 1e-15);
                 // eq. (8.4): |F| = (pi/4) phi Omega |u_sl|, opposing the slip
                 EXPECT_NEAR(std::abs(x.shear_force),
-                            std::numbers::pi / 4 * 0.2 * omega * std::abs(ux - uw), 1e-14);
+                            std::numbers::pi / 4 * gs::paper::roughness * omega * std::abs(ux - uw),
+                            1e-14);
                 EXPECT_LE(x.shear_force * (ux - uw), 0.0);
                 // the wall's work = slip heating + work on the gas' mean flow
                 EXPECT_NEAR(x.work, x.slip_heating + x.shear_force * ux, 1e-14);
                 EXPECT_GE(x.slip_heating, 0.0);
                 // eq. (8.7) and (8.6)
-                EXPECT_NEAR(x.dissipation, std::numbers::pi / 4 * 0.24 * omega * theta, 1e-14);
+                EXPECT_NEAR(x.dissipation,
+                            std::numbers::pi / 4 * gs::paper::hardness * omega * theta, 1e-14);
                 EXPECT_NEAR(x.heat_into_gas, x.slip_heating - x.dissipation, 1e-15);
                 // the coefficients the steady theory uses are the same closure
                 const auto wc = wall_coefficients(wall, nu, e, cl);
@@ -41,7 +44,7 @@ TEST(JohnsonJackson, ForceOpposesSlipAndEnergyIdentitiesHold) {
 }
 
 TEST(JohnsonJackson, NoSlipMeansNoForceAndOnlyDissipation) {
-    JohnsonJacksonWall wall{0.2, 0.24};
+    JohnsonJacksonWall wall{gs::paper::roughness, gs::paper::hardness};
     const auto x = johnson_jackson_exchange(wall, 1.0, 0.2, 1.0, 0.5, 0.9, {});
     EXPECT_EQ(x.shear_force, 0.0);
     EXPECT_EQ(x.slip_heating, 0.0);

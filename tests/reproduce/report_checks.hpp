@@ -223,9 +223,9 @@ inline void check_report(const fs::path& dir) {
         EXPECT_LT(e["nu_center"].get<double>(), 1.0) << name;
     }
     // The paper's (p, tau) do not depend on the DEM: their heat-in / wall-work ratios are fixed
-    // numbers of the theory.  Printed chi: 54.0 (with, p = 0.06, e = 0.798) and 96.8 (without,
-    // p = 0.1, e = 0.85), the values docs/steady.md had before the closure was split off;
-    // Jenkins-Richman's doubled loss needs 1.7 times that heat (docs/steady.md).
+    // numbers of the theory.  Printed chi: 54.0 (with tangential forces: the paper's p and e)
+    // and 96.8 (without: p and e = e_bar), the values docs/steady.md had before the closure was
+    // split off; Jenkins-Richman's doubled loss needs 1.7 times that heat (docs/steady.md).
     const auto& jr = L.dissipation[0].suffix;
     const auto& pr = L.dissipation[1].suffix;
     auto ratio = [&](const std::string& run, const std::string& chi) {

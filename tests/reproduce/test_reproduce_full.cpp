@@ -36,7 +36,10 @@ TEST(ReproduceFull, DefaultPipelineWritesACompleteReportWithTheReferencesNumbers
     std::string args;
     const auto& ra = ref["dem_arguments"];
     for (std::size_t i = 0; i + 2 < ra.size(); ++i) // the last pair is the seed
-        args += (args.empty() ? "" : " ") + ra[i].get<std::string>();
+    {
+        if (!args.empty()) args += ' ';
+        args += ra[i].get<std::string>();
+    }
     ASSERT_EQ(args, m["settings"]["dem"]["arguments"].get<std::string>());
     const fs::path dem = dir / "stages" / L.dem("rot");
     const json s = json::parse(slurp(dem / "summary.json"));

@@ -1,4 +1,5 @@
 // Johnson-Jackson wall-condition mode, the least-squares fit, and the CLI.
+#include "core/paper_values.hpp"
 #include "kinetic/radial_distribution.hpp"
 #include "steady/fit.hpp"
 #include "steady/wall_conditions.hpp"
@@ -13,6 +14,7 @@
 #include <random>
 #include <string>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -20,7 +22,7 @@ using namespace gs::steady;
 
 TEST(JohnsonJackson, WallConditionsHoldAndGiveTheStresses) {
     SteadyParameters sp;
-    const gs::kinetic::JohnsonJacksonWall wall{0.20, 0.24};
+    const gs::kinetic::JohnsonJacksonWall wall{gs::paper::roughness, gs::paper::hardness};
     const auto jj = solve_steady_johnson_jackson(sp, wall);
     const auto& s = jj.profile.summary;
     EXPECT_GT(s.pressure, 0);
@@ -70,12 +72,12 @@ TEST(SteadyFit, RecoversStressesFromNoisyProfile) {
     start.shear_stress = -0.003;
     const auto f = fit_steady_profile(d, start);
     EXPECT_NEAR(f.pressure, 0.1, 0.01 * 0.1);
-    EXPECT_NEAR(f.shear_stress, -0.0017, 0.01 * 0.0017);
+    EXPECT_NEAR(f.shear_stress, gs::paper::shear_stress, 0.01 * std::abs(gs::paper::shear_stress));
     // the reported uncertainties are consistent with the actual errors (within 4 sigma)
     EXPECT_GT(f.pressure_error, 0);
     EXPECT_GT(f.shear_stress_error, 0);
     EXPECT_LT(std::abs(f.pressure - 0.1), 4 * f.pressure_error + 1e-12);
-    EXPECT_LT(std::abs(f.shear_stress + 0.0017), 4 * f.shear_stress_error + 1e-12);
+    EXPECT_LT(std::abs(f.shear_stress - gs::paper::shear_stress), 4 * f.shear_stress_error + 1e-12);
     // sample_profile reproduces the grid values at grid points
     const auto at_grid = sample_profile(exact, {exact.y[100], exact.y[900]});
     EXPECT_NEAR(at_grid.nu[0], exact.nu[100], 1e-14);
@@ -95,7 +97,11 @@ TEST(SteadyCli, WritesProfileAndSummary) {
     const fs::path dir = fs::temp_directory_path() / "granshear_test_steady_cli";
     fs::remove_all(dir);
     const std::string cfg = std::string(GRANSHEAR_SOURCE_DIR) + "/configs/paper.toml";
-    ASSERT_EQ(run("steady " + cfg + " --p 0.06 --tau -0.0017 --out " + dir.string()), 0);
+    ASSERT_EQ(run("steady " + cfg +
+                  fmt::format(" --p {} --tau {}", gs::paper::pressure_frictional,
+                              gs::paper::shear_stress) +
+                  " --out " + dir.string()),
+              0);
     const auto csv = gs::core::read_csv(dir / "steady.csv");
     EXPECT_EQ(csv.rows(), 1801u);
     for (const char* c : {"y", "nu", "theta", "u_x", "du_x_dy"})
@@ -106,7 +112,8 @@ TEST(SteadyCli, WritesProfileAndSummary) {
                           "cluster_width", "epsilon", "p", "tau", "e", "method", "residual"})
         EXPECT_TRUE(j.contains(k)) << k;
     EXPECT_DOUBLE_EQ(j["p"].get<double>(), 0.06);
-    EXPECT_NEAR(j["epsilon"].get<double>(), std::pow(0.0017 / 0.06, 2), 1e-15);
+    EXPECT_NEAR(j["epsilon"].get<double>(),
+                std::pow(gs::paper::shear_stress / gs::paper::pressure_frictional, 2), 1e-15);
     EXPECT_LT(j["residual"].get<double>(), 1e-6);
 
     // --epsilon: tau = -p sqrt(epsilon)
@@ -116,7 +123,7 @@ TEST(SteadyCli, WritesProfileAndSummary) {
               0);
     std::ifstream in2(dir / "summary.json");
     const auto j2 = nlohmann::json::parse(in2);
-    EXPECT_NEAR(j2["tau"].get<double>(), -0.0017, 1e-15);
+    EXPECT_NEAR(j2["tau"].get<double>(), gs::paper::shear_stress, 1e-15);
 
     // bad input: exit code 2
     EXPECT_EQ(run("steady " + cfg + " --method euler --out " + dir.string() + " --force"), 2);

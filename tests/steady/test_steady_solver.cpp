@@ -1,6 +1,7 @@
 // The steady solver: ODE residual, mass, symmetry, the equation of state, agreement of the
 // paper's quadrature with the independent CVODE shooting, the uniform-shear limit, both
 // cluster shapes, and the energy identity.
+#include "core/paper_values.hpp"
 #include "kinetic/jenkins_richman.hpp"
 #include "steady/steady_equation.hpp"
 #include "steady/steady_solver.hpp"
@@ -17,10 +18,10 @@
 using namespace gs::steady;
 
 namespace {
-SteadyParameters paper(double p, double e = 0.798) {
+SteadyParameters paper(double p, double e = gs::paper::restitution) {
     SteadyParameters s;
     s.pressure = p;
-    s.shear_stress = -0.0017;
+    s.shear_stress = gs::paper::shear_stress;
     s.restitution = e;
     return s;
 }
@@ -43,7 +44,7 @@ double simpson_mean(const std::vector<double>& y, const std::vector<double>& f) 
 
 TEST(SteadyEquation, FAndGFromTheTable) {
     // F = alpha^(-3/2) [(1/2 + (1+e)/2 d(nu^2 g)/dnu) kappa/alpha - lambda], alpha = p(nu).
-    const double e = 0.798, eps = 3e-4;
+    const double e = gs::paper::restitution, eps = 3e-4;
     const SteadyEquation eq(e, eps, {});
     for (double nu : {0.01, 0.121, 0.5, 0.8}) {
         const auto c = gs::kinetic::jenkins_richman(nu, e, {});
@@ -79,7 +80,8 @@ TEST(SteadySolver, PaperCaseSatisfiesOdeMassAndSymmetry) {
             // equation of state and the shear stress (eq. du/dy-theta)
             const auto c = gs::kinetic::jenkins_richman(r.nu[i], s.restitution, {});
             EXPECT_NEAR(c.p * r.theta[i], p, 1e-13 * p);
-            EXPECT_NEAR(-0.5 * c.eta * std::sqrt(r.theta[i]) * r.du_x_dy[i], -0.0017, 1e-15);
+            EXPECT_NEAR(-0.5 * c.eta * std::sqrt(r.theta[i]) * r.du_x_dy[i],
+                        gs::paper::shear_stress, 1e-15);
         }
         EXPECT_EQ(r.u_x[n / 2], 0.0);
         // nu decreases monotonically from the centre to the wall
@@ -152,7 +154,7 @@ TEST(SteadySolver, FirstIntegralAgainstIndependentQuadrature) {
     auto sp = paper(0.1);
     sp.method = SteadyMethod::shooting;
     const auto r = solve_steady(sp);
-    const SteadyEquation eq(0.798, r.summary.epsilon, {});
+    const SteadyEquation eq(gs::paper::restitution, r.summary.epsilon, {});
     const std::size_t n = r.y.size();
     for (std::size_t i : {n / 2 + 50, n / 2 + 170, n / 2 + 400, n - 1}) {
         const double FG = boost::math::quadrature::gauss_kronrod<double, 31>::integrate(
@@ -169,7 +171,8 @@ TEST(SteadySolver, UniformShearLimit) {
         SteadyParameters sp;
         sp.method = m;
         sp.pressure = 0.1;
-        sp.shear_stress = -sp.pressure * std::sqrt(uniform_shear_epsilon(0.121, 0.798, {}));
+        sp.shear_stress =
+            -sp.pressure * std::sqrt(uniform_shear_epsilon(0.121, gs::paper::restitution, {}));
         const auto r = solve_steady(sp);
         for (double nu : r.nu)
             EXPECT_NEAR(nu, 0.121, 1e-9);
@@ -256,7 +259,7 @@ TEST(SteadySolver, TheDissipationClosureScalesEpsilon) {
     SteadyParameters printed;
     printed.closures.chi.model = gs::kinetic::DissipationModel::printed;
     printed.pressure = 0.1;
-    printed.shear_stress = -0.0017;
+    printed.shear_stress = gs::paper::shear_stress;
     printed.channel_width = 180.0 * std::sqrt(2.0);
     SteadyParameters jr = printed;
     jr.closures.chi.model = gs::kinetic::DissipationModel::jenkins_richman;
