@@ -209,7 +209,9 @@ int run_dem(const DemOptions& o) {
     // run control, every count range-checked (dem_config.hpp)
     const auto rc =
         dem_run_control_from_config(cfg, params.dt, params.system.box_lx, params.system.box_ly);
-    const double t_end = rc.t_end, max_overlap = rc.max_overlap;
+    const double t_end = rc.t_end, energy_interval = rc.energy_interval;
+    const double checkpoint_interval = rc.checkpoint_interval, max_overlap = rc.max_overlap;
+    const auto& snapshot_times = rc.snapshot_times;
     const auto& fopt = rc.fields;
     cfg.check_all_used_in(
         {"system", "particle", "contact", "wall", "init", "neighbor", "run", "output", "fields"});
@@ -238,15 +240,17 @@ int run_dem(const DemOptions& o) {
     }
     auto& sim = *simp;
     const double dt = params.dt;
-    const auto steps_total = rc.steps_total;   // counts: dem_run_control_from_config
-    const auto energy_every = rc.energy_every; // (range-checked)
+    const auto steps_total = static_cast<std::int64_t>(std::llround(t_end / dt));
+    const auto energy_every = std::max<std::int64_t>(1, std::llround(energy_interval / dt));
     std::vector<std::int64_t> snapshot_steps;
-    for (auto st : rc.snapshot_steps)
+    for (double t : snapshot_times) {
+        auto st = static_cast<std::int64_t>(std::llround(t / dt));
         if (st <= steps_total) snapshot_steps.push_back(st);
+    }
     std::sort(snapshot_steps.begin(), snapshot_steps.end());
 
     // Sampling of fields, stresses and contacts every sample_every steps (step 0 included).
-    const auto sample_every = fopt.sample_every;
+    const auto sample_every = std::max<std::int64_t>(1, std::llround(fopt.sample_interval / dt));
     const double lx = sim.box().lx, ly = sim.box().ly;
     const auto slab_grid =
         fields::SlabGrid::spanning(-ly / 2, ly, fopt.slab_width, sim.box().periodic_y);
@@ -461,7 +465,9 @@ int run_dem(const DemOptions& o) {
             ++next_snap;
         }
     }
-    const auto checkpoint_every = rc.checkpoint_every;
+    const auto checkpoint_every =
+        checkpoint_interval > 0 ? std::max<std::int64_t>(1, std::llround(checkpoint_interval / dt))
+                                : 0;
     g_stop_signal = 0;
     std::signal(SIGINT, on_stop_signal);
     std::signal(SIGTERM, on_stop_signal);
