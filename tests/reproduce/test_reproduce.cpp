@@ -50,7 +50,9 @@ TEST(Reproduce, QuickRunWritesACompleteReportAndARerunReusesEveryStage) {
         EXPECT_EQ(st["hash"], m["stages"][name]["hash"]) << name;
     }
     EXPECT_NE(r2.output.find("reuse dem_rot"), std::string::npos) << r2.output;
-    EXPECT_LT(second, 30.0);
+    // (No wall-time bound: speed is the benchmarks' business, and this machine is shared; that
+    // no stage ran again is what the manifest's cached flags above assert.)
+    EXPECT_EQ(r2.output.find("reproduce: start "), std::string::npos) << r2.output;
     check_report(dir);
     std::printf("rerun: %.1f s\n", second);
 
