@@ -121,10 +121,11 @@ def study_hcs(binary, out, seeds, jobs, quick):
 def study_hcs_large(binary, out, quick):
     """A box 10x larger in area: the shear (vortex) mode and clusters grow."""
     n = 8000 if quick else 20000
-    t_end = 150 if quick else 600
+    t_end = 300 if quick else 3000
+    snaps = [0, 100, 150, 300] if quick else [0, 500, 1000, 2000, 3000]
     run = run_dem(binary, "hcs.toml", os.path.join(out, "runs", f"hcs-large-{n}"),
-                  [f"system.n_particles={n}", f"run.t_end={t_end}", "output.energy_interval=1",
-                   f"output.snapshot_times=[0,100,{t_end // 2},{t_end}]",
+                  [f"system.n_particles={n}", f"run.t_end={t_end}", "output.energy_interval=2",
+                   f"output.snapshot_times=[{','.join(str(t) for t in snaps)}]",
                    "fields.enabled=false"])
     s = summary(run)["box"]
     b = box_series(run)
@@ -140,6 +141,7 @@ def study_hcs_large(binary, out, quick):
     fl0 = float(np.median(b["flow_energy_fraction"][(b["t"] > 2) & (b["t"] < 10)]))
     t_vx = next((float(b["t"][i]) for i in late if b["flow_energy_fraction"][i] > 5 * fl0), None)
     return {"n_particles": n, "box": math.sqrt(n * math.pi / 4 / 0.1), "t_end": t_end,
+            "snapshots": snaps, "seconds": summary(run)["wall_seconds"],
             "haff_time": t0, "t_departs_from_haff_10pc": t_dev,
             "density_variance_start": dv0, "t_density_variance_doubles": t_cl,
             "density_variance_end": float(b["density_variance_ratio"][-1]),
@@ -293,6 +295,19 @@ def figures(out, hcs_runs, hcs, large_run, large, usf, paper_run, paper):
     fig.tight_layout()
     fig.savefig(os.path.join(fig_dir, "hcs.png"), dpi=90)
     plt.close(fig)
+    # the larger cooling box: snapshots
+    snaps = [t for t in large["snapshots"] if t > 0]
+    fig, ax = plt.subplots(1, len(snaps), figsize=(4.2 * len(snaps), 4.4))
+    for a, t in zip(np.atleast_1d(ax), snaps):
+        d = np.loadtxt(os.path.join(large_run, "snapshots", f"t={t:g}.csv"), delimiter=",", skiprows=1)
+        a.scatter(d[:, 1], d[:, 2], s=0.03, c="k")
+        a.set_aspect("equal")
+        a.set_title(f"HCS N = {large['n_particles']}, t = {t:g}", fontsize=9)
+        a.set_xticks([])
+        a.set_yticks([])
+    fig.tight_layout()
+    fig.savefig(os.path.join(fig_dir, "hcs_large_snapshots.png"), dpi=80)
+    plt.close(fig)
     # USF: measured / predicted
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
     for k, mk in (("theta", "o"), ("P_xy", "s"), ("P_yy", "^"), ("P_xx", "v")):
@@ -388,7 +403,8 @@ def report(out, res):
              f"S_layer = {pp['S_layer_end']:.2f} and the density variance ratio {pp['density_variance_end']:.2f} "
              f"(peak {pp['density_variance_peak']:.2f}). theta over the last third {pp['theta_end_window']:.5f} "
              f"(JR {pp['theta_theory_jr']:.5f}, printed {pp['theta_theory_printed']:.5f}).\n")
-    L.append("Figures: figures/hcs.png, figures/usf.png, figures/le_paper_size.png.\n")
+    L.append("Figures: figures/hcs.png, figures/hcs_large_snapshots.png, figures/usf.png, "
+             "figures/le_paper_size.png.\n")
     with open(os.path.join(out, "homogeneous.md"), "w") as f:
         f.write("\n".join(L))
 

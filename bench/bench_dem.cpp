@@ -204,7 +204,7 @@ BENCHMARK(scaling)
     ->UseRealTime()
     ->Iterations(10);
 BENCHMARK(boxes)
-    ->ArgsProduct({{0, 1, 2}, {5000, 100000}, {1}, {1, 0}})
+    ->ArgsProduct({{0, 1, 2}, {5000, 100000}, {1, 2}, {1, 0}})
     ->Iterations(8)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

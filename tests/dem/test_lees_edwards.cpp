@@ -280,3 +280,67 @@ TEST(LeesEdwards, ThreadCountDoesNotChangeTheBits) {
         EXPECT_EQ(h[0], h[1]) << "lazy " << lazy;
     }
 }
+
+TEST(LeesEdwards, ContactAcrossTheSeamKeepsItsHistoryWhenAPartnerIsReplacedByItsImage) {
+    // Two rough disks collide obliquely through the sliding images while one of them leaves
+    // the box: with a tiny skin the list is rebuilt every few steps, so the disk is replaced by
+    // its image (x - offset, u_x + U) in the middle of the contact and the pair's image index
+    // changes.  The collision must be the one two disks have far from any seam in a plain
+    // periodic box (the same geometry translated), to round-off: the image velocity, the
+    // offset and the tangential history all enter.
+    const double l = 20.0, rate = 0.5, u = rate * l;
+    auto params = [&](dem::BoundaryKind kind, bool lazy) {
+        dem::DemParams p;
+        p.system.boundary = kind;
+        p.system.n_particles = 2;
+        p.system.area_fraction = 2 * 3.14159265358979323846 / 4.0 / (l * l);
+        p.system.shear_rate = kind == dem::BoundaryKind::lees_edwards ? rate : 0.0;
+        p.neighbor.skin = 0.02;
+        p.lazy_free_flight = lazy;
+        p.threads = 1;
+        return p;
+    };
+    for (bool lazy : {false, true}) {
+        dem::Particles le, ref;
+        le.resize(2);
+        ref.resize(2);
+        // disk 0 below the top seam, disk 1 just above the bottom one, moving down: its image
+        // above (offset 0 at t = 0, moving at +U) approaches disk 0; it leaves the box at the
+        // bottom while they touch
+        le.x = {5.0, 5.3};
+        le.y = {0.5 * l - 1.2, -0.5 * l + 0.21};
+        le.vx = {0.3, -u - 0.2};
+        le.vy = {0.5, -0.5};
+        const double shift = -(0.5 * l - 0.6); // the reference: translated into the interior
+        ref.x = {5.0, 5.3};
+        ref.y = {le.y[0] + shift, le.y[1] + l + shift};
+        ref.vx = {0.3, -0.2};
+        ref.vy = {0.5, -0.5};
+        dem::Simulation a(params(dem::BoundaryKind::lees_edwards, lazy), le);
+        dem::Simulation b(params(dem::BoundaryKind::periodic, lazy), ref);
+        bool touched = false, wrapped_in_contact = false;
+        const auto rebuilds0 = a.rebuilds();
+        for (int k = 0; k < 4000; ++k) {
+            a.advance(1);
+            b.advance(1);
+            const bool touching = !a.contacts().empty();
+            touched = touched || touching;
+            if (touching && a.particles().y[1] > 0) wrapped_in_contact = true;
+        }
+        ASSERT_TRUE(touched) << "lazy " << lazy;
+        EXPECT_TRUE(wrapped_in_contact) << "lazy " << lazy;
+        EXPECT_GT(a.rebuilds() - rebuilds0, 10);
+        const auto& sa = a.particles();
+        const auto& sb = b.particles();
+        EXPECT_GT(std::fabs(sb.omega[0]), 0.01); // the contact was rough: friction spun them
+        EXPECT_NEAR(sa.vx[0], sb.vx[0], 1e-10) << "lazy " << lazy;
+        EXPECT_NEAR(sa.vy[0], sb.vy[0], 1e-10) << "lazy " << lazy;
+        EXPECT_NEAR(sa.omega[0], sb.omega[0], 1e-10) << "lazy " << lazy;
+        EXPECT_NEAR(sa.omega[1], sb.omega[1], 1e-10) << "lazy " << lazy;
+        // disk 1 (above or below, as its last replacement left it): its velocity is the
+        // reference's up to the image velocity U
+        const double dvx = sa.vx[1] - sb.vx[1];
+        EXPECT_NEAR(dvx - u * std::round(dvx / u), 0.0, 1e-10) << "lazy " << lazy;
+        EXPECT_NEAR(sa.vy[1], sb.vy[1], 1e-10) << "lazy " << lazy;
+    }
+}
