@@ -265,20 +265,24 @@ TEST(LeesEdwards, CheckpointTakenMidContactAcrossTheBoundaryResumesBitIdenticall
 }
 
 TEST(LeesEdwards, ThreadCountDoesNotChangeTheBits) {
-    for (bool lazy : {false, true}) {
-        std::uint64_t h[2];
-        for (int t = 1; t <= 2; ++t) {
-            auto p = sheared_box(lazy);
-            p.threads = t;
-            p.parallel_min_particles = 0;
-            p.parallel_min_active = 0;
-            omp_set_num_threads(t);
-            dem::Simulation sim(p);
-            sim.advance(3000);
-            h[t - 1] = state_hash(sim);
+    // (the periodic box too: the boundaries share the engines' parallel passes)
+    for (auto kind : {dem::BoundaryKind::lees_edwards, dem::BoundaryKind::periodic})
+        for (bool lazy : {false, true}) {
+            std::uint64_t h[2];
+            for (int t = 1; t <= 2; ++t) {
+                auto p = sheared_box(lazy);
+                p.system.boundary = kind;
+                if (kind == dem::BoundaryKind::periodic) p.system.shear_rate = 0;
+                p.threads = t;
+                p.parallel_min_particles = 0;
+                p.parallel_min_active = 0;
+                omp_set_num_threads(t);
+                dem::Simulation sim(p);
+                sim.advance(3000);
+                h[t - 1] = state_hash(sim);
+            }
+            EXPECT_EQ(h[0], h[1]) << "lazy " << lazy << " " << dem::to_string(kind);
         }
-        EXPECT_EQ(h[0], h[1]) << "lazy " << lazy;
-    }
 }
 
 TEST(LeesEdwards, ContactAcrossTheSeamKeepsItsHistoryWhenAPartnerIsReplacedByItsImage) {
