@@ -118,6 +118,45 @@ def study_hcs(binary, out, seeds, jobs, quick):
     return res, runs
 
 
+def study_hcs_checks(binary, out, seeds, jobs, t0_jr):
+    """What the HCS's few percent are: a 10x stiffer contact law (e_bar kept), a smaller box,
+    and the measured Sonine coefficient a2 = <c^4> / (2 <c^2>^2) - 1."""
+    hard_sqrt10 = math.sqrt(10.0)
+    variants = {
+        "stiff": ["contact.k_n=1.2e5", "contact.k_t=3e4", f"contact.eta_n={6 * hard_sqrt10}",
+                  f"contact.eta_t={3 * hard_sqrt10}", f"run.dt={4e-4 / hard_sqrt10}"],
+        "n500": ["system.n_particles=500"],
+        "paper": [],
+    }
+    jobs_list = []
+    for name, extra in variants.items():
+        for sd in seeds:
+            jobs_list.append((name, os.path.join(out, "runs", f"hcs-check-{name}-seed{sd}"),
+                              extra + [f"run.seed={sd}", f"run.t_end={t0_jr:.6g}",
+                                       "fields.enabled=false",
+                                       "output.snapshot_times=[10,15,20,25,30]"]))
+    with ThreadPoolExecutor(jobs) as ex:
+        list(ex.map(lambda j: run_dem(binary, "hcs.toml", j[1], j[2]), jobs_list))
+    res = {}
+    for name in variants:
+        t0s, dec, a2 = [], [], []
+        for j in [j for j in jobs_list if j[0] == name]:
+            b = box_series(j[1])
+            e = summary(j[1])["box"]["theory"]["e"]
+            m = (b["t"] >= 5.0) & (b["t"] <= t0_jr)
+            bb, a = np.polyfit(b["t"][m], 1.0 / np.sqrt(b["theta"][m]), 1)
+            t0s.append(a / bb / t0_jr)
+            dec.append(np.polyfit(b["collisions_per_disk"][m], np.log(b["theta"][m]), 1)[0]
+                       / (-(1 - e * e) / 2))
+            for t in (10, 15, 20, 25, 30):
+                d = np.loadtxt(os.path.join(j[1], "snapshots", f"t={t}.csv"), delimiter=",", skiprows=1)
+                c2 = d[:, 3] ** 2 + d[:, 4] ** 2
+                a2.append(float(np.mean(c2 ** 2) / (2 * np.mean(c2) ** 2) - 1))
+        res[name] = {"t0_over_jr": mean_err(t0s), "decay_over_hard": mean_err(dec),
+                     "a2": mean_err(a2)}
+    return res
+
+
 def study_hcs_large(binary, out, quick):
     """A box 10x larger in area: the shear (vortex) mode and clusters grow."""
     n = 8000 if quick else 20000
@@ -366,6 +405,15 @@ def report(out, res):
     L.append("")
     L.append(f"Sonine coefficient a2 = {h['sonine_a2']:.4f}: cooling-rate factor (1 + 3 a2/16) = "
              f"{h['sonine_cooling_factor']:.4f}.\n")
+    L.append("What the few percent are (t in [5, t0], 4 seeds; mean +- error):\n")
+    L.append("| variant | t0 / t0_JR | loss per collision / hard-disk | a2 measured |")
+    L.append("|---|---|---|---|")
+    for name, label in (("paper", "the paper's contact law"), ("stiff", "10x stiffer (e_bar kept, dt / sqrt 10)"),
+                        ("n500", "N = 500 (L = 63)")):
+        c = h["checks"][name]
+        L.append(f"| {label} | {c['t0_over_jr'][0]:.4f} +- {c['t0_over_jr'][1]:.4f} | "
+                 f"{c['decay_over_hard'][0]:.4f} +- {c['decay_over_hard'][1]:.4f} | {c['a2'][0]:.4f} +- {c['a2'][1]:.4f} |")
+    L.append("")
     L.append(f"Larger box (N = {lg['n_particles']}, L = {lg['box']:.0f}): T leaves Haff's law by 10 % at "
              f"t = {lg['t_departs_from_haff_10pc']}, the density variance doubles at t = "
              f"{lg['t_density_variance_doubles']} (Haff time {lg['haff_time']:.1f}); at t = {lg['t_end']} "
@@ -419,6 +467,7 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     seeds = [1, 2] if a.quick else [1, 2, 3, 4]
     hcs, hcs_runs = study_hcs(a.binary, a.out, seeds, a.jobs, a.quick)
+    hcs["checks"] = study_hcs_checks(a.binary, a.out, seeds, a.jobs, hcs["haff_time_jenkins_richman"])
     large, large_run = study_hcs_large(a.binary, a.out, a.quick)
     usf = study_usf(a.binary, a.out, seeds[:2], a.jobs, a.quick)
     paper, paper_run = study_paper_box(a.binary, a.out, a.quick)

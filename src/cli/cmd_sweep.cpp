@@ -237,6 +237,24 @@ std::vector<runner::Stage> stages_of(const runner::SweepPlan& plan, const fs::pa
     return stages;
 }
 
+// The local pool starts the points that take longest first (the disks of a DEM point, as its
+// cost estimate), so that the last ones to finish are short and no core idles long at the end
+// (longest-processing-time-first scheduling).  The table's order is the plan's, not this.
+void order_longest_first(std::vector<runner::Stage>& stages, const runner::SweepPlan& plan) {
+    if (plan.spec.command != "dem") return;
+    std::vector<std::pair<std::int64_t, std::size_t>> key;
+    for (std::size_t i = 0; i < stages.size(); ++i) {
+        auto cfg = core::Config::parse(plan.points[i].config_text, plan.points[i].stage);
+        key.push_back({cfg.get_int("system.n_particles", 5000), i});
+    }
+    std::stable_sort(key.begin(), key.end(),
+                     [](const auto& a, const auto& b) { return a.first > b.first; });
+    std::vector<runner::Stage> ordered;
+    for (const auto& [n, i] : key)
+        ordered.push_back(std::move(stages[i]));
+    stages.swap(ordered);
+}
+
 runner::SweepPlan make_plan(const SweepOptions& o) {
     auto spec = runner::read_sweep_spec(o.spec);
     for (const auto& s : o.sets)
@@ -403,6 +421,7 @@ int run_sweep(const SweepOptions& o) {
     }
 
     auto stages = stages_of(plan, out, 0, plan.points.size());
+    order_longest_first(stages, plan);
     runner::RunnerOptions ro;
     ro.out = out;
     ro.stage_root = out / "runs";
