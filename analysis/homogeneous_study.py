@@ -20,6 +20,7 @@ Usage: homogeneous_study.py --binary build/release/src/granshear --out out/homog
        [--quick] [--jobs 2]
 """
 import argparse
+import glob
 import json
 import math
 import os
@@ -148,8 +149,11 @@ def study_hcs_checks(binary, out, seeds, jobs, t0_jr):
             t0s.append(a / bb / t0_jr)
             dec.append(np.polyfit(b["collisions_per_disk"][m], np.log(b["theta"][m]), 1)[0]
                        / (-(1 - e * e) / 2))
-            for t in (10, 15, 20, 25, 30):
-                d = np.loadtxt(os.path.join(j[1], "snapshots", f"t={t}.csv"), delimiter=",", skiprows=1)
+            snaps = sorted(glob.glob(os.path.join(j[1], "snapshots", "t=*.csv")))
+            if len(snaps) != 5:
+                raise RuntimeError(f"{j[1]}: {len(snaps)} snapshots, expected 5 (t = 10 ... 30)")
+            for path in snaps:
+                d = np.loadtxt(path, delimiter=",", skiprows=1)
                 c2 = d[:, 3] ** 2 + d[:, 4] ** 2
                 a2.append(float(np.mean(c2 ** 2) / (2 * np.mean(c2) ** 2) - 1))
         res[name] = {"t0_over_jr": mean_err(t0s), "decay_over_hard": mean_err(dec),
