@@ -10,6 +10,7 @@ option(GRANSHEAR_NATIVE "Compile for this machine's CPU (-march=native)" ON)
 option(GRANSHEAR_TESTS "Build the tests" ON)
 option(GRANSHEAR_BENCH "Build the benchmarks" ON)
 option(GRANSHEAR_FUZZ "Build the libFuzzer targets (clang)" OFF)
+option(GRANSHEAR_PYTHON "Build the Python module granshear (pybind11)" ON)
 
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
@@ -31,6 +32,21 @@ find_package(tomlplusplus REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Boost REQUIRED)
 find_package(SUNDIALS REQUIRED)
+
+# The Python module (src/python) links the same static libraries as the CLI, so they are
+# position-independent; -fno-semantic-interposition keeps the code of -fPIC as that of -fPIE
+# (calls within a library stay direct and inlinable), so the CLI runs as fast as before.
+# The interpreter is Debian's /usr/bin/python3 (with numpy), not the first python3 on PATH.
+if(GRANSHEAR_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the module is built for")
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
+  find_package(pybind11 CONFIG REQUIRED)
+endif()
 
 # The directory where the plotting scripts live (used by the CLI to find analysis/*.py).
 set(GRANSHEAR_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})

@@ -966,6 +966,31 @@ def parameters_text(S):
     ]
 
 
+def movie_html(movie_dir):
+    """The movie of a DEM run (`granshear movie`: movie.mp4 and movie.json in movie_dir) as an
+    HTML figure with the video embedded (a data URI, as the figures are), playing muted in a loop,
+    and a caption with its frames, length and size; None when there is no movie."""
+    movie_dir = Path(movie_dir)
+    info = read_json(movie_dir / "movie.json")
+    if not info or not (movie_dir / info.get("file", "movie.mp4")).exists():
+        return None, None
+    f = movie_dir / info["file"]
+    mime = {"mp4": "video/mp4", "webm": "video/webm", "gif": "image/gif"}[info["format"]]
+    data = base64.b64encode(f.read_bytes()).decode()
+    caption = (f"The DEM run from t = {info['times'][0]:g} to {info['times'][-1]:g} ({info['disks']} disks): "
+               f"{info['frames']} snapshots at {info['fps']:g} frames per second ({info['duration_s']:.1f} s, "
+               f"{info['width']}x{info['height']} pixels, {info['bytes'] / 1e6:.1f} MB), disks coloured by "
+               f"{info['color']} (scale {info['color_range'][0]:.3g} to {info['color_range'][1]:.3g}), made in "
+               f"{info['seconds']:.1f} s by `granshear movie`.")
+    if info["format"] == "gif":
+        body = f'<img id="movie-video" src="data:{mime};base64,{data}" alt="movie">'
+    else:
+        body = (f'<video id="movie-video" controls autoplay muted loop playsinline '
+                f'width="{info["width"]}" src="data:{mime};base64,{data}"></video>')
+    return (f'<figure id="movie">{body}<figcaption>{html.escape(caption)}</figcaption></figure>',
+            caption)
+
+
 def render(A, S, figures, root, failures):
     quick = A["mode"] == "quick"
     man = S.manifest
@@ -1044,6 +1069,13 @@ def render(A, S, figures, root, failures):
         data = base64.b64encode((root / "figures" / fname).read_bytes()).decode()
         h.append(f'<figure><img src="data:image/png;base64,{data}" alt="{fname}">'
                  f"<figcaption>{html.escape(caption)}</figcaption></figure>")
+    movie_stage = rs.MOVIE.get("stage")
+    if movie_stage and S.ok(movie_stage):
+        movie, caption = movie_html(S.dir(movie_stage))
+        if movie:
+            md.append("## Movie of the paper run\n")
+            md.append(f"[movie](stages/{movie_stage}/movie.mp4): *{caption}*\n")
+            h.append("<h2>Movie of the paper run</h2>" + movie)
     for fname, err in failures:
         md.append(f"**Figure {fname} could not be drawn:** {err}\n")
         h.append(f"<p class='fail'>Figure {html.escape(fname)} could not be drawn: {html.escape(err)}</p>")

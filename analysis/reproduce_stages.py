@@ -16,6 +16,7 @@ HYDRO_RUN = _D["hydro_run"]
 DISSIPATION = list(_D["dissipation"])  # [{"name", "suffix", "label"}], the first is the default
 RADIAL = list(_D["radial_distribution"])
 G_SENSITIVITY = dict(_D["g_sensitivity"])
+MOVIE = dict(_D.get("movie", {}))  # {"stage", "run", ...}: the movie of one DEM run (issue 19)
 DEFAULT_CHI = DISSIPATION[0]
 DEFAULT_G = RADIAL[0]
 

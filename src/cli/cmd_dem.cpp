@@ -2,12 +2,10 @@
 // docs/dem.md).  Parse, run (driver/dem_run.hpp), write: the run and its measurement live in
 // the driver library, which the Python module uses too.
 #include "cli/common.hpp"
-#include "cli/dem_config.hpp"
+#include "cli/dem_setup.hpp"
 #include "cli/registry.hpp"
 #include "core/units.hpp"
 #include "driver/dem_run.hpp"
-
-#include <omp.h>
 
 #include <chrono>
 #include <csignal>
@@ -72,40 +70,13 @@ int run_dem(const DemOptions& o) {
     if (!o.resume.empty() && (!o.config.empty() || !o.sets.empty()))
         throw InputError("--resume: takes the configuration from the checkpoint; do not give "
                          "CONFIG or --set");
-    std::string resume_config;
-    if (!o.resume.empty()) {
-        try {
-            resume_config = driver::DemRun::checkpointed_config(o.resume);
-        } catch (const std::invalid_argument& e) {
-            throw InputError(e.what());
-        }
-    }
-    auto cfg =
-        o.resume.empty()
-            ? load_config(o.config, o.sets)
-            : core::Config::parse(resume_config, (fs::path(o.resume) / "checkpoint.bin").string());
-    const auto params = dem_params_from_config(cfg);
-    // run control, every count range-checked (dem_config.hpp)
-    const auto rc =
-        dem_run_control_from_config(cfg, params.dt, params.system.box_lx, params.system.box_ly);
-    cfg.check_all_used_in(
-        {"system", "particle", "contact", "wall", "init", "neighbor", "run", "output", "fields"});
-
+    // The configuration read and checked, the directory prepared, the run constructed or
+    // resumed: the library calls the Python module's Run makes too (cli/dem_setup.hpp).
+    const auto dc = o.resume.empty() ? dem_configuration(load_config(o.config, o.sets))
+                                     : checkpointed_dem_configuration(o.resume);
+    const auto& params = dc.params;
     const fs::path out = o.resume.empty() ? fs::path(o.out) : fs::path(o.resume);
-    omp_set_num_threads(params.threads);
-    std::unique_ptr<driver::DemRun> run;
-    try {
-        if (o.resume.empty()) {
-            prepare_output_dir(out, cfg.canonical_text(), "dem", o.force);
-            run = std::make_unique<driver::DemRun>(cfg.canonical_text(), params, rc, out);
-        } else {
-            run = driver::DemRun::resume(out, params, rc);
-        }
-    } catch (const std::invalid_argument& e) {
-        // (a resumed run's message names the checkpoint already)
-        throw InputError(o.resume.empty() ? fmt::format("{}: {}", cfg.source(), e.what())
-                                          : std::string(e.what()));
-    }
+    auto run = open_dem_run(dc, out, !o.resume.empty(), o.force);
 
     g_stop_signal = 0;
     std::signal(SIGINT, on_stop_signal);

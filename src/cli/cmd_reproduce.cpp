@@ -127,8 +127,18 @@ Pipeline build_pipeline(const ReproduceOptions& o, const fs::path& stage_root) {
     };
     for (const auto& c : L.collide)
         add(c.name, "collide", c.description, configs / c.config, c.args);
-    for (const auto& r : L.runs)
-        add(L.dem(r.key), "dem", "DEM " + r.label, configs / r.config, dem_sets);
+    for (const auto& r : L.runs) {
+        Args sets = dem_sets;
+        // The movie's run also writes a snapshot every movie_snapshot_interval (issue 19).
+        if (!L.movie_stage.empty() && r.key == L.movie_run)
+            sets.insert(sets.end(), {"--set", fmt::format("output.snapshot_interval={:g}",
+                                                          o.quick ? L.movie_quick_snapshot_interval
+                                                                  : L.movie_snapshot_interval)});
+        add(L.dem(r.key), "dem", "DEM " + r.label, configs / r.config, sets);
+    }
+    if (!L.movie_stage.empty())
+        add(L.movie_stage, "movie", L.movie_description, {}, {dir(L.dem(L.movie_run))},
+            {L.dem(L.movie_run)});
     // Every theory stage with each form of the collisional dissipation (issue 15): the default
     // (Jenkins-Richman) without a suffix, the printed one with its suffix.
     for (const auto& chi : L.dissipation) {

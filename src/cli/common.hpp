@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the subcommands: configuration loading with --set overrides, output
 // directory handling, progress printing.
+#include "cli/config_files.hpp" // load_config, prepare_output_dir, source_dir (granshear_config)
 #include "core/config.hpp"
 
 #include <filesystem>
@@ -9,19 +10,6 @@
 
 namespace gs::cli {
 
-// Loads CONFIG (or `default_path` when empty, relative to the source tree if it is not
-// found in the working directory) and applies each "--set key=value".
-core::Config load_config(const std::string& path, const std::vector<std::string>& sets,
-                         const std::string& default_path = "configs/paper.toml");
-
-// Prepares an output directory.  If it already holds outputs of a run with a different
-// configuration hash (recorded in DIR/.granshear-config), refuses with InputError unless
-// `force`.  Records the hash.
-void prepare_output_dir(const std::filesystem::path& dir, const std::string& config_text,
-                        const std::string& command, bool force);
-
-// Directory holding analysis/*.py (the source tree).
-std::filesystem::path source_dir();
 // A python interpreter that has numpy and matplotlib (Debian's /usr/bin/python3 first).
 std::string find_python();
 

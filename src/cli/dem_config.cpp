@@ -128,6 +128,35 @@ DemRunControl dem_run_control_from_config(core::Config& cfg, double dt, double b
     r.energy_every = core::steps_for(cfg, "output.energy_interval", r.energy_interval, dt, 1);
     r.snapshot_times = cfg.get_double_array("output.snapshot_times", r.snapshot_times);
     r.snapshot_steps = core::steps_for_times(cfg, "output.snapshot_times", r.snapshot_times, dt);
+    // A snapshot every output.snapshot_interval as well (0: none): at least one step, at most
+    // core::max_list_entries snapshots (a file each) to t_end.
+    r.snapshot_interval = cfg.get_double("output.snapshot_interval", r.snapshot_interval);
+    if (r.snapshot_interval != 0) {
+        r.snapshot_every =
+            core::steps_for(cfg, "output.snapshot_interval", r.snapshot_interval, dt, 1);
+        const std::int64_t count = r.steps_total / r.snapshot_every + 1;
+        if (count > core::max_list_entries)
+            cfg.fail("output.snapshot_interval",
+                     fmt::format("{} gives {} snapshots to run.t_end = {}; at most {}",
+                                 r.snapshot_interval, count, r.t_end, core::max_list_entries));
+    }
+    // output.snapshot_format: "csv" (default), "vtu", "xyz", or a list of them.
+    const auto formats = cfg.get_string_list("output.snapshot_format", {"csv"});
+    if (formats.empty())
+        cfg.fail("output.snapshot_format", "an empty list: give at least one of \"csv\", "
+                                           "\"vtu\", \"xyz\"");
+    r.snapshot_formats = {false, false, false};
+    for (const auto& f : formats) {
+        if (f == "csv")
+            r.snapshot_formats.csv = true;
+        else if (f == "vtu")
+            r.snapshot_formats.vtu = true;
+        else if (f == "xyz")
+            r.snapshot_formats.xyz = true;
+        else
+            cfg.fail("output.snapshot_format",
+                     fmt::format("\"{}\" is not one of \"csv\", \"vtu\", \"xyz\"", f));
+    }
     r.checkpoint_interval = cfg.get_double("run.checkpoint_interval", r.checkpoint_interval);
     if (r.checkpoint_interval != 0)
         r.checkpoint_every =

@@ -34,6 +34,10 @@ struct StageList {
     std::string hydro_run;
     std::vector<Variant> dissipation, radial_distribution;
     std::string g_steady_run, g_steady_variant, g_hydro_model;
+    // The movie of one DEM run (issue 19): its stage name, the run, and the snapshot interval
+    // that DEM stage writes for it (full and --quick).  Empty stage: no movie.
+    std::string movie_stage, movie_run, movie_description;
+    double movie_snapshot_interval = 20, movie_quick_snapshot_interval = 1;
 
     static std::string fill(std::string t,
                             const std::vector<std::pair<std::string, std::string>>& kv) {
@@ -84,6 +88,14 @@ inline StageList load_stage_list(const std::filesystem::path& file) {
         s.g_steady_run = g.at("steady_run");
         s.g_steady_variant = g.at("steady_variant");
         s.g_hydro_model = g.at("hydro_model");
+        if (j.contains("movie")) {
+            const auto& mv = j.at("movie");
+            s.movie_stage = mv.at("stage");
+            s.movie_run = mv.at("run");
+            s.movie_description = mv.at("description");
+            s.movie_snapshot_interval = mv.at("snapshot_interval").get<double>();
+            s.movie_quick_snapshot_interval = mv.at("quick_snapshot_interval").get<double>();
+        }
     } catch (const nlohmann::json::exception& e) {
         throw std::runtime_error(file.string() + ": " + e.what());
     }

@@ -222,6 +222,25 @@ std::vector<double> Config::get_double_array(std::string_view key, std::vector<d
     return out;
 }
 
+std::vector<std::string> Config::get_string_list(std::string_view key,
+                                                 std::vector<std::string> fallback) {
+    const auto* n = lookup(key);
+    mark(key);
+    if (!n) return fallback;
+    if (auto s = n->value_exact<std::string>()) return {*s};
+    const auto* arr = n->as_array();
+    if (!arr)
+        fail(key, fmt::format("expected a string or an array of strings, got {}", type_name(*n)));
+    std::vector<std::string> out;
+    for (const auto& el : *arr) {
+        if (auto s = el.value_exact<std::string>())
+            out.push_back(*s);
+        else
+            fail(key, fmt::format("array element is {}, expected a string", type_name(el)));
+    }
+    return out;
+}
+
 void Config::check_all_used() const {
     std::vector<std::string> leaves;
     collect_leaves(table_, "", leaves);

@@ -35,6 +35,9 @@ class Config {
     bool get_bool(std::string_view key, bool fallback);
     std::string get_string(std::string_view key, std::string fallback);
     std::vector<double> get_double_array(std::string_view key, std::vector<double> fallback);
+    // A string or an array of strings (a string gives a list of one).
+    std::vector<std::string> get_string_list(std::string_view key,
+                                             std::vector<std::string> fallback);
 
     // Throws InputError listing the first key that was never read (unknown key).
     void check_all_used() const;

@@ -4,6 +4,7 @@
 #include "core/config.hpp"
 #include "core/io.hpp"
 #include "core/units.hpp"
+#include "driver/snapshot_writers.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -37,11 +38,21 @@ std::vector<std::uint8_t> read_run_checkpoint(const fs::path& dir) {
     }
 }
 
+// The steps of output.snapshot_times and every output.snapshot_interval, sorted (a step of
+// the interval that is one of the times is not repeated).
 std::vector<std::int64_t> due_snapshots(const DemRunControl& rc) {
     std::vector<std::int64_t> s;
     for (auto st : rc.snapshot_steps)
         if (st <= rc.steps_total) s.push_back(st);
     std::sort(s.begin(), s.end());
+    if (rc.snapshot_every > 0) {
+        std::vector<std::int64_t> every;
+        for (std::int64_t st = 0; st <= rc.steps_total; st += rc.snapshot_every)
+            if (!std::binary_search(s.begin(), s.end(), st)) every.push_back(st);
+        std::vector<std::int64_t> merged;
+        std::merge(s.begin(), s.end(), every.begin(), every.end(), std::back_inserter(merged));
+        s = std::move(merged);
+    }
     return s;
 }
 } // namespace
@@ -106,23 +117,25 @@ std::unique_ptr<DemRun> DemRun::resume(const fs::path& dir, const dem::DemParams
 }
 
 void DemRun::write_snapshot(double t) {
-    const fs::path path = out_ / "snapshots" / fmt::format("t={:g}.csv", t);
-    core::CsvWriter w(path, {"id", "x", "y", "vx", "vy", "omega"});
-    const auto& ids = sim_->ids();
-    if (sim_->boundary_kind() == dem::BoundaryKind::walls) {
-        const auto& s = sim_->particles();
-        const double lx = sim_->box().lx;
-        for (std::size_t i = 0; i < s.size(); ++i) {
-            double x = std::fmod(s.x[i], lx);
-            if (x < 0) x += lx;
-            w.row({static_cast<double>(ids[i]), x, s.y[i], s.vx[i], s.vy[i], s.omega[i]});
+    // The formats of output.snapshot_format (driver/snapshot_writers.hpp), all from one frame.
+    const auto frame = snapshot_frame(*sim_);
+    const fs::path dir = out_ / "snapshots";
+    const std::string label = fmt::format("t={:g}", t);
+    const auto& formats = rc_.snapshot_formats;
+    if (formats.csv) write_snapshot_csv(dir / (label + ".csv"), frame);
+    if (formats.xyz) write_snapshot_xyz(dir / (label + ".xyz"), frame);
+    if (formats.vtu) {
+        write_snapshot_vtu(dir / (label + ".vtu"), frame);
+        // The series so far (this snapshot included): the same file whether the run was resumed
+        // or not, since it follows from the schedule alone.
+        std::vector<std::pair<double, std::string>> series;
+        for (std::size_t k = 0; k <= next_snap_ && k < snapshot_steps_.size(); ++k) {
+            if (k > 0 && snapshot_steps_[k] == snapshot_steps_[k - 1]) continue;
+            const double tk = static_cast<double>(snapshot_steps_[k]) * params_.dt;
+            series.emplace_back(tk, fmt::format("t={:g}.vtu", tk));
         }
-    } else { // (every disk in the box: its image under Lees-Edwards)
-        const auto s = sim_->state_in_box();
-        for (std::size_t i = 0; i < s.size(); ++i)
-            w.row({static_cast<double>(ids[i]), s.x[i], s.y[i], s.vx[i], s.vy[i], s.omega[i]});
+        write_snapshot_series(dir / "snapshots.pvd", series);
     }
-    w.close();
 }
 
 void DemRun::write_checkpoint() {

@@ -113,23 +113,8 @@ void write_steady_profile(const fs::path& path,
     w.close();
 }
 
-// The whole-box stress tensor of one instant (simulation units): kinetic part with the
-// velocity about the shear profile (Lees-Edwards) or the full velocity (periodic: no mean
-// flow), plus the contact virial (fields/stress.hpp).
-struct BoxState {
-    double theta = 0, t_rot = 0;
-    fields::StressTensor kinetic, contact;
-    // Structure (docs/fields.md, "Structure in a box"): var/mean of the counts in cells of
-    // about 10 sigma (1 for an ideal gas, below for excluded volume, far above with clusters);
-    // |rho_k|^2 / N of the first layering mode k = (0, 2 pi/L_y) and of the first mode along x,
-    // k = (2 pi/L_x, k_y) with the smallest k_y the box allows (Lees-Edwards: k_x offset +
-    // k_y L_y in 2 pi Z).
-    double density_variance_ratio = 0, s_layer = 0, s_x = 0;
-    // The share of the kinetic energy (about the shear profile) in the mean flow of the same
-    // cells, sum_cells n_c |u_c|^2 / sum_i |c_i|^2: about cells / N for a homogeneous gas, large
-    // when vortices (the shear mode of the cooling state) or streams form.
-    double flow_energy_fraction = 0;
-};
+} // namespace
+
 BoxState box_state(const dem::Particles& s, const std::vector<dem::ContactRecord>& contacts,
                    double shear_rate, double offset, double lx, double ly, double mass,
                    double inertia) {
@@ -191,6 +176,8 @@ BoxState box_state(const dem::Particles& s, const std::vector<dem::ContactRecord
     b.s_x = (xc * xc + xs * xs) / n;
     return b;
 }
+
+namespace {
 
 // Least-squares line y = a + b x; returns {a, b, standard error of b}.
 std::array<double, 3> fit_line(const std::vector<double>& x, const std::vector<double>& y) {
@@ -393,8 +380,8 @@ void RunObserver::output(dem::Simulation& sim, bool with_series) {
                  en.dissipated_tangential, en.dissipated_sliding, residual});
     if (!with_series) return;
     const auto& p = sim.params();
-    const auto b = box_state(state(sim), sim.contacts(), sim.shear_rate(), sim.image_offset(),
-                             lx_, ly_, mass_, p.system.inertia);
+    const auto b = box_state(state(sim), sim.contacts(), sim.shear_rate(), sim.image_offset(), lx_,
+                             ly_, mass_, p.system.inertia);
     const double coll = 2.0 * static_cast<double>(sim.collisions()) / static_cast<double>(n_);
     auto P = [](double v) { return fields::to_paper_stress(v); };
     series_.row({t, b.theta, 0.5 * b.theta, b.t_rot, P(b.kinetic.xx + b.contact.xx),

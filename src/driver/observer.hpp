@@ -18,6 +18,7 @@
 #include "driver/run_control.hpp"
 #include "fields/cell_fields.hpp"
 #include "fields/slab_profiles.hpp"
+#include "fields/stress.hpp"
 
 #include <array>
 #include <cstdint>
@@ -27,6 +28,29 @@
 #include <nlohmann/json.hpp>
 
 namespace gs::driver {
+
+// The whole-box stress tensor of one instant (simulation units): kinetic part with the
+// velocity about the shear profile (Lees-Edwards) or the full velocity (periodic: no mean
+// flow), plus the contact virial (fields/stress.hpp).
+struct BoxState {
+    double theta = 0, t_rot = 0;
+    fields::StressTensor kinetic, contact;
+    // Structure (docs/fields.md, "Structure in a box"): var/mean of the counts in cells of
+    // about 10 sigma (1 for an ideal gas, below for excluded volume, far above with clusters);
+    // |rho_k|^2 / N of the first layering mode k = (0, 2 pi/L_y) and of the first mode along x,
+    // k = (2 pi/L_x, k_y) with the smallest k_y the box allows (Lees-Edwards: k_x offset +
+    // k_y L_y in 2 pi Z).
+    double density_variance_ratio = 0, s_layer = 0, s_x = 0;
+    // The share of the kinetic energy (about the shear profile) in the mean flow of the same
+    // cells, sum_cells n_c |u_c|^2 / sum_i |c_i|^2: about cells / N for a homogeneous gas, large
+    // when vortices (the shear mode of the cooling state) or streams form.
+    double flow_energy_fraction = 0;
+};
+// (box.csv's row, and the Python module's Simulation.box_stress.)  s: the state in the box
+// (dem::Simulation::state_in_box; the channel's particles for the walls, shear_rate 0).
+BoxState box_state(const dem::Particles& s, const std::vector<dem::ContactRecord>& contacts,
+                   double shear_rate, double offset, double lx, double ly, double mass,
+                   double inertia);
 
 class RunObserver {
   public:

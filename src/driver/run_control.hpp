@@ -20,6 +20,13 @@ struct FieldOptions {
     std::int64_t slabs = 0, cells = 0;
 };
 
+// The files of a snapshot (docs/dem.md, "Outputs"; src/driver/snapshot_writers.hpp):
+// snapshots/t=<time>.csv (id,x,y,vx,vy,omega), .vtu (VTK XML unstructured grid for ParaView,
+// with snapshots.pvd listing them in time) and .xyz (extended XYZ for OVITO, with the box).
+struct SnapshotFormats {
+    bool csv = true, vtu = false, xyz = false;
+};
+
 struct DemRunControl {
     double t_end = 380.0;
     std::int64_t steps_total = 0;
@@ -27,8 +34,12 @@ struct DemRunControl {
     std::int64_t energy_every = 0;
     std::vector<double> snapshot_times = {0, 20, 60, 380};
     std::vector<std::int64_t> snapshot_steps; // of the times, in their order (not sorted)
-    double checkpoint_interval = 20.0;        // 0: none
-    std::int64_t checkpoint_every = 0;        // 0: none
+    // A snapshot every snapshot_interval as well (0: none): steps 0, k, 2k, ... up to the end.
+    double snapshot_interval = 0;
+    std::int64_t snapshot_every = 0; // 0: none
+    SnapshotFormats snapshot_formats;
+    double checkpoint_interval = 20.0; // 0: none
+    std::int64_t checkpoint_every = 0; // 0: none
     double max_overlap = 0.1;
     FieldOptions fields;
 };

@@ -1,0 +1,55 @@
+#include "cli/dem_setup.hpp"
+
+#include "cli/config_files.hpp"
+#include "cli/dem_config.hpp"
+
+#include <omp.h>
+
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace gs::cli {
+
+namespace fs = std::filesystem;
+
+DemConfiguration dem_configuration(core::Config cfg) {
+    DemConfiguration dc;
+    dc.params = dem_params_from_config(cfg);
+    // run control, every count range-checked (dem_config.hpp)
+    dc.control = dem_run_control_from_config(cfg, dc.params.dt, dc.params.system.box_lx,
+                                             dc.params.system.box_ly);
+    cfg.check_all_used_in(
+        {"system", "particle", "contact", "wall", "init", "neighbor", "run", "output", "fields"});
+    dc.text = cfg.canonical_text();
+    dc.source = cfg.source();
+    return dc;
+}
+
+DemConfiguration checkpointed_dem_configuration(const fs::path& dir) {
+    std::string text;
+    try {
+        text = driver::DemRun::checkpointed_config(dir);
+    } catch (const std::invalid_argument& e) {
+        throw InputError(e.what());
+    }
+    return dem_configuration(core::Config::parse(text, (dir / "checkpoint.bin").string()));
+}
+
+std::unique_ptr<driver::DemRun> open_dem_run(const DemConfiguration& dc, const fs::path& out,
+                                             bool resume, bool force) {
+    omp_set_num_threads(dc.params.threads);
+    try {
+        if (!resume) {
+            prepare_output_dir(out, dc.text, "dem", force);
+            return std::make_unique<driver::DemRun>(dc.text, dc.params, dc.control, out);
+        }
+        return driver::DemRun::resume(out, dc.params, dc.control);
+    } catch (const std::invalid_argument& e) {
+        // (a resumed run's message names the checkpoint already)
+        throw InputError(resume ? std::string(e.what())
+                                : fmt::format("{}: {}", dc.source, e.what()));
+    }
+}
+
+} // namespace gs::cli

@@ -1,0 +1,158 @@
+// The kinetic theory from Python (granshear.kinetic): the library's functions of
+// src/kinetic/ vectorised over numpy arrays (broadcasting like numpy's ufuncs).  Each function
+// is the C++ one called element by element; the closures (g(nu) and the form of the
+// dissipation) are a Closures value, as in the library.
+#include "bindings.hpp"
+
+#include "cli/kinetic_config.hpp"
+#include "core/paper_values.hpp"
+#include "kinetic/closures.hpp"
+#include "kinetic/homogeneous_states.hpp"
+#include "kinetic/jenkins_richman.hpp"
+#include "kinetic/yoon_jenkins.hpp"
+
+#include <fmt/format.h>
+#include <pybind11/stl.h>
+
+namespace gs::python {
+
+namespace {
+
+using kinetic::Closures;
+
+Closures make_closures(const std::string& g, const std::string& chi) {
+    Closures c;
+    c.g.model = kinetic::parse_radial_distribution(g);
+    c.chi.model = kinetic::parse_dissipation(chi);
+    return c;
+}
+
+// A coefficient of the table "Subfunction" as a function of (nu, e).
+template <double kinetic::TransportCoefficients::*member>
+auto coefficient(bool derivative) {
+    return [derivative](double nu, double e, const Closures& c) {
+        return derivative ? kinetic::jenkins_richman_derivative(nu, e, c).*member
+                          : kinetic::jenkins_richman(nu, e, c).*member;
+    };
+}
+
+constexpr const char* kClosuresDoc =
+    "closures: a granshear.kinetic.Closures (default: the paper's g, Volfson's, and "
+    "Jenkins-Richman's dissipation).";
+
+} // namespace
+
+void bind_kinetic(py::module_& root) {
+    auto m = root.def_submodule("kinetic", R"doc(
+The kinetic theory of the paper's Section III (src/kinetic/, docs/kinetic.md) as vectorised
+functions: nu, e, theta, ... may be numbers or numpy arrays (broadcast).  Units: the paper's
+(lengths sigma, velocities U/2, theta = T/(U^2/8), stresses rho_p U^2/4).  Outside the model's
+domain (nu outside (0, closures.singular_fraction), e outside [0, 1]) a ValueError is raised.
+)doc");
+    const double e0 = paper::restitution;
+
+    py::class_<Closures>(m, "Closures", R"doc(
+The closures of the kinetic theory (kinetic/closures.hpp): the radial distribution g(nu)
+('volfson', the paper's; 'henderson'; 'torquato') and the form of the collisional dissipation
+chi ('jenkins_richman', the default; 'printed', the paper's Section III, half of it).
+)doc")
+        .def(py::init(&make_closures), py::arg("radial_distribution") = "volfson",
+             py::arg("dissipation") = "jenkins_richman")
+        .def_static(
+            "from_config",
+            [](py::handle cfg) {
+                auto c = to_config(cfg);
+                return cli::closures_from_config(c);
+            },
+            py::arg("config"),
+            "kinetic.radial_distribution and kinetic.dissipation of a configuration, read as "
+            "`granshear steady` and `granshear hydro` read them.")
+        .def_property_readonly("radial_distribution",
+                               [](const Closures& c) { return kinetic::to_string(c.g.model); })
+        .def_property_readonly("dissipation",
+                               [](const Closures& c) { return kinetic::to_string(c.chi.model); })
+        .def_property_readonly(
+            "singular_fraction", [](const Closures& c) { return c.g.singular_fraction(); },
+            "Where g diverges: the model's nu lies in (0, this).")
+        .def_property_readonly("dissipation_prefactor",
+                               [](const Closures& c) { return c.chi.prefactor(); })
+        .def("__repr__", [](const Closures& c) {
+            return fmt::format("granshear.kinetic.Closures({})", kinetic::describe(c));
+        });
+    m.def(
+        "restitution_from_config",
+        [](py::handle cfg) {
+            auto c = to_config(cfg);
+            return cli::restitution_from_config(c);
+        },
+        py::arg("config"), "kinetic.restitution of a configuration (default the paper's e).");
+
+    const auto nu_e = [&](const char* name, auto f, const char* doc) {
+        m.def(name, py::vectorize(f), py::arg("nu"), py::arg("e") = e0,
+              py::arg("closures") = Closures{}, (std::string(doc) + "  " + kClosuresDoc).c_str());
+    };
+    nu_e(
+        "g", [](double nu, double e, const Closures& c) { return c.g.value(nu, e); },
+        "The radial distribution at contact g(nu) of the closure.");
+    nu_e(
+        "g_derivative",
+        [](double nu, double e, const Closures& c) { return c.g.derivative(nu, e); }, "dg/dnu.");
+    nu_e(
+        "g_second_derivative",
+        [](double nu, double e, const Closures& c) { return c.g.second_derivative(nu, e); },
+        "d^2 g/dnu^2.");
+    using TC = kinetic::TransportCoefficients;
+    nu_e("p", coefficient<&TC::p>(false),
+         "p(nu): the pressure P_yy = p theta (table Subfunction).");
+    nu_e("xi", coefficient<&TC::xi>(false), "xi(nu): the bulk viscosity xi theta^(1/2).");
+    nu_e("eta", coefficient<&TC::eta>(false), "eta(nu): the shear viscosity eta theta^(1/2).");
+    nu_e("kappa", coefficient<&TC::kappa>(false),
+         "kappa(nu): the conductivity, q = -kappa theta^(1/2) grad theta - ...");
+    nu_e("lambda_", coefficient<&TC::lambda>(false),
+         "lambda(nu): the density-gradient heat flux, q = ... - lambda theta^(3/2) grad nu.");
+    nu_e("p_derivative", coefficient<&TC::p>(true), "dp/dnu.");
+    nu_e("xi_derivative", coefficient<&TC::xi>(true), "dxi/dnu.");
+    nu_e("eta_derivative", coefficient<&TC::eta>(true), "deta/dnu.");
+    nu_e("kappa_derivative", coefficient<&TC::kappa>(true), "dkappa/dnu.");
+    nu_e("lambda_derivative", coefficient<&TC::lambda>(true), "dlambda/dnu.");
+    nu_e("dissipation_coefficient", &kinetic::collisional_dissipation_coefficient,
+         "The prefactor of chi*: c (1 - e^2) nu^2 g(nu), c the closure's (its form).");
+    nu_e("uniform_dissipation_coefficient", &kinetic::uniform_dissipation_coefficient,
+         "chi* / theta^(3/2) without compression: 4 c (1 - e^2) nu^2 g.");
+    m.def("dissipation", py::vectorize(&kinetic::collisional_dissipation), py::arg("nu"),
+          py::arg("theta"), py::arg("div_u") = 0.0, py::arg("e") = e0,
+          py::arg("closures") = Closures{},
+          (std::string("The collisional dissipation chi* = c (1 - e^2) nu^2 g theta^(1/2) [4 "
+                       "theta - 3 sqrt(pi/2) theta^(1/2) div u], in rho_p U^3/(8 sigma); the "
+                       "form (c) is closures.dissipation's.  ") +
+           kClosuresDoc)
+              .c_str());
+    m.def("yoon_jenkins", py::vectorize(&kinetic::yoon_jenkins_restitution), py::arg("e_bar"),
+          py::arg("mu"),
+          "The Yoon-Jenkins restitution of rough disks, e = e_bar - mu + 2 mu^2 (1 + e_bar) "
+          "(0.798 for e_bar = 0.85, mu = 0.2).");
+    m.def(
+        "uniform_shear_state",
+        [](py::handle nu, double e, const Closures& c) {
+            auto f = [&](auto member) {
+                return py::vectorize([member, e, c](double n) {
+                    return kinetic::uniform_shear_state(n, e, c).*member;
+                })(nu);
+            };
+            using S = kinetic::UniformShearState;
+            py::dict d;
+            d["theta"] = f(&S::theta);
+            d["p_xx"] = f(&S::p_xx);
+            d["p_yy"] = f(&S::p_yy);
+            d["p_xy"] = f(&S::p_xy);
+            return d;
+        },
+        py::arg("nu"), py::arg("e") = e0, py::arg("closures") = Closures{},
+        "The uniform shear flow's steady state per shear_rate^2 (kinetic/homogeneous_states.hpp): "
+        "a dict of arrays theta, p_xx, p_yy, p_xy.");
+    m.def("haff_time", py::vectorize(&kinetic::haff_time), py::arg("nu"), py::arg("e") = e0,
+          py::arg("theta0") = 1.0, py::arg("closures") = Closures{},
+          "Haff's time t0 of the homogeneous cooling state, theta = theta0 / (1 + t/t0)^2.");
+}
+
+} // namespace gs::python

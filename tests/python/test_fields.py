@@ -1,0 +1,54 @@
+"""granshear.fields: the coarse-graining of a Simulation's state is the run's own (a window of one
+sample at t gives profiles/t=<t>.csv exactly), from arrays too, and a run directory's tables."""
+import numpy as np
+import pytest
+
+import granshear
+from granshear import fields
+
+SETS = ["system.n_particles=800", "system.channel_width=60", "run.t_end=1", "run.threads=1",
+        "fields.times=[1]", "fields.window=0", "output.snapshot_times=[1]"]
+
+
+def test_profile_of_a_state_is_the_runs_profile(paper_toml, tmp_path):
+    run = granshear.Run(granshear.Config.load(str(paper_toml), sets=SETS), str(tmp_path))
+    assert run.run(until=1.0) == "finished"
+    sim = run.simulation
+    ours = fields.profile(sim)
+    assert ours["samples"] == 1
+    d = fields.read_run(str(tmp_path))
+    theirs = d["profiles"][1.0]
+    assert d["box"] == sim.box and d["boundary"] == "walls"
+    for col in ("y", "nu", "u_x", "u_y", "theta", "P_xx", "P_xy", "P_yy", "counts"):
+        assert np.array_equal(ours[col], theirs[col]), col
+    cells = fields.cell_fields(sim)
+    assert np.array_equal(cells["nu"].ravel(), d["fields"][1.0]["nu"])
+    assert cells["nu"].shape == (cells["ny"], cells["nx"])
+    # the mass: sum over slabs of nu (slab area) / disk area = N
+    lx, ly = sim.box
+    w = ly / len(ours["y"])
+    assert np.sum(ours["nu"]) * lx * w / (np.pi / 4) == pytest.approx(800, rel=1e-12)
+    # from the snapshot (arrays, no contacts): the same kinematic fields
+    snap = fields.read_snapshot(str(d["snapshots"][1.0]))
+    from_snap = fields.profile(snap, lx=lx, ly=ly)
+    for col in ("nu", "u_x", "theta", "counts"):
+        np.testing.assert_allclose(from_snap[col], ours[col], rtol=1e-12, atol=1e-15)
+    assert np.array_equal(from_snap["P_xy"], from_snap["P_xy_kinetic"])  # no contacts given
+    assert set(d) >= {"energy", "wall", "stress", "contacts", "steady_profile", "summary"}
+
+
+def test_accumulators_average_states_and_check_arguments():
+    sim = granshear.Simulation({"system": {"n_particles": 300, "channel_width": 40.0},
+                                "run": {"threads": 1}})
+    acc = fields.SlabProfiles(sim, slab_width=2.0)
+    for t in (0.2, 0.4, 0.6):
+        sim.run(until=t)
+        acc.add(sim)
+    p = acc.profile()
+    assert acc.samples == 3 and p["samples"] == 3 and len(p["y"]) == 20
+    with pytest.raises(granshear.ConfigError, match="lx and ly"):
+        fields.profile({"x": [1.0], "y": [0.0], "vx": [0.0], "vy": [0.0]})
+    with pytest.raises(granshear.ConfigError, match="differ in length"):
+        fields.profile({"x": [1.0, 2.0], "y": [0.0], "vx": [0.0], "vy": [0.0]}, lx=10, ly=10)
+    with pytest.raises(granshear.ConfigError, match="config.toml"):
+        fields.read_run("/")
