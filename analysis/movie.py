@@ -110,7 +110,8 @@ def main():
     box_w = a.size
     box_h = max(16, int(round(a.size * (y_hi - y_lo) / a.lx)))
     width, height = even(box_w + 150), even(box_h + 60)
-    fig = plt.figure(figsize=(width / dpi, height / dpi), dpi=dpi)
+    # (+0.5 px: the canvas truncates width * dpi, and 8.7 * 100 is 869.999...)
+    fig = plt.figure(figsize=((width + 0.5) / dpi, (height + 0.5) / dpi), dpi=dpi)
     ax = fig.add_axes([20 / width, 20 / height, box_w / width, box_h / height])
     ax.set_xlim(0, a.lx)
     ax.set_ylim(y_lo, y_hi)
@@ -134,6 +135,13 @@ def main():
     n = len(f0)
     fig.text(1 - 10 / width, 1 - 8 / height, f"{n} disks, {a.boundary}", va="top", ha="right",
              fontsize=9)
+
+    fig.canvas.draw()
+    canvas_h, canvas_w = np.asarray(fig.canvas.buffer_rgba()).shape[:2]
+    if (canvas_w, canvas_h) != (width, height):  # every frame must be exactly width x height
+        print(f"granshear movie: error: the canvas is {canvas_w}x{canvas_h}, not {width}x{height}",
+              file=sys.stderr)
+        sys.exit(1)
 
     tmp = a.out.with_name(a.out.name + ".tmp" + a.out.suffix)
     a.out.parent.mkdir(parents=True, exist_ok=True)

@@ -74,7 +74,7 @@ std::string assignment(const std::string& key, py::handle value) {
     toml::table t;
     insert_value(t, "v", value, key);
     std::ostringstream text;
-    text << *t.get("v");
+    t.get("v")->visit([&](const auto& node) { text << node; });
     return key + "=" + text.str();
 }
 

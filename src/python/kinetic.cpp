@@ -30,7 +30,7 @@ Closures make_closures(const std::string& g, const std::string& chi) {
 // A coefficient of the table "Subfunction" as a function of (nu, e).
 template <double kinetic::TransportCoefficients::*member>
 auto coefficient(bool derivative) {
-    return [derivative](double nu, double e, const Closures& c) {
+    return [derivative](double nu, double e, Closures c) {
         return derivative ? kinetic::jenkins_richman_derivative(nu, e, c).*member
                           : kinetic::jenkins_richman(nu, e, c).*member;
     };
@@ -92,14 +92,14 @@ chi ('jenkins_richman', the default; 'printed', the paper's Section III, half of
               py::arg("closures") = Closures{}, (std::string(doc) + "  " + kClosuresDoc).c_str());
     };
     nu_e(
-        "g", [](double nu, double e, const Closures& c) { return c.g.value(nu, e); },
+        "g", [](double nu, double e, Closures c) { return c.g.value(nu, e); },
         "The radial distribution at contact g(nu) of the closure.");
     nu_e(
-        "g_derivative",
-        [](double nu, double e, const Closures& c) { return c.g.derivative(nu, e); }, "dg/dnu.");
+        "g_derivative", [](double nu, double e, Closures c) { return c.g.derivative(nu, e); },
+        "dg/dnu.");
     nu_e(
         "g_second_derivative",
-        [](double nu, double e, const Closures& c) { return c.g.second_derivative(nu, e); },
+        [](double nu, double e, Closures c) { return c.g.second_derivative(nu, e); },
         "d^2 g/dnu^2.");
     using TC = kinetic::TransportCoefficients;
     nu_e("p", coefficient<&TC::p>(false),
@@ -115,12 +115,23 @@ chi ('jenkins_richman', the default; 'printed', the paper's Section III, half of
     nu_e("eta_derivative", coefficient<&TC::eta>(true), "deta/dnu.");
     nu_e("kappa_derivative", coefficient<&TC::kappa>(true), "dkappa/dnu.");
     nu_e("lambda_derivative", coefficient<&TC::lambda>(true), "dlambda/dnu.");
-    nu_e("dissipation_coefficient", &kinetic::collisional_dissipation_coefficient,
-         "The prefactor of chi*: c (1 - e^2) nu^2 g(nu), c the closure's (its form).");
-    nu_e("uniform_dissipation_coefficient", &kinetic::uniform_dissipation_coefficient,
-         "chi* / theta^(3/2) without compression: 4 c (1 - e^2) nu^2 g.");
-    m.def("dissipation", py::vectorize(&kinetic::collisional_dissipation), py::arg("nu"),
-          py::arg("theta"), py::arg("div_u") = 0.0, py::arg("e") = e0,
+    nu_e(
+        "dissipation_coefficient",
+        [](double nu, double e, Closures c) {
+            return kinetic::collisional_dissipation_coefficient(nu, e, c);
+        },
+        "The prefactor of chi*: c (1 - e^2) nu^2 g(nu), c the closure's (its form).");
+    nu_e(
+        "uniform_dissipation_coefficient",
+        [](double nu, double e, Closures c) {
+            return kinetic::uniform_dissipation_coefficient(nu, e, c);
+        },
+        "chi* / theta^(3/2) without compression: 4 c (1 - e^2) nu^2 g.");
+    m.def("dissipation",
+          py::vectorize([](double nu, double theta, double div_u, double e, Closures c) {
+              return kinetic::collisional_dissipation(nu, theta, div_u, e, c);
+          }),
+          py::arg("nu"), py::arg("theta"), py::arg("div_u") = 0.0, py::arg("e") = e0,
           py::arg("closures") = Closures{},
           (std::string("The collisional dissipation chi* = c (1 - e^2) nu^2 g theta^(1/2) [4 "
                        "theta - 3 sqrt(pi/2) theta^(1/2) div u], in rho_p U^3/(8 sigma); the "
@@ -133,11 +144,12 @@ chi ('jenkins_richman', the default; 'printed', the paper's Section III, half of
           "(0.798 for e_bar = 0.85, mu = 0.2).");
     m.def(
         "uniform_shear_state",
-        [](py::handle nu, double e, const Closures& c) {
+        [](py::array_t<double, py::array::forcecast> nu,
+           py::array_t<double, py::array::forcecast> e, Closures c) {
             auto f = [&](auto member) {
-                return py::vectorize([member, e, c](double n) {
-                    return kinetic::uniform_shear_state(n, e, c).*member;
-                })(nu);
+                return py::vectorize([member, c](double n, double ee) {
+                    return kinetic::uniform_shear_state(n, ee, c).*member;
+                })(nu, e);
             };
             using S = kinetic::UniformShearState;
             py::dict d;
@@ -150,8 +162,11 @@ chi ('jenkins_richman', the default; 'printed', the paper's Section III, half of
         py::arg("nu"), py::arg("e") = e0, py::arg("closures") = Closures{},
         "The uniform shear flow's steady state per shear_rate^2 (kinetic/homogeneous_states.hpp): "
         "a dict of arrays theta, p_xx, p_yy, p_xy.");
-    m.def("haff_time", py::vectorize(&kinetic::haff_time), py::arg("nu"), py::arg("e") = e0,
-          py::arg("theta0") = 1.0, py::arg("closures") = Closures{},
+    m.def("haff_time", py::vectorize([](double nu, double e, double theta0, Closures c) {
+              return kinetic::haff_time(nu, e, theta0, c);
+          }),
+          py::arg("nu"), py::arg("e") = e0, py::arg("theta0") = 1.0,
+          py::arg("closures") = Closures{},
           "Haff's time t0 of the homogeneous cooling state, theta = theta0 / (1 + t/t0)^2.");
 }
 

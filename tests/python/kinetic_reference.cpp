@@ -56,8 +56,8 @@ int main() {
                 {"uss_p_xy", [&](double n) { return uniform_shear_state(n, e, c).p_xy; }},
                 {"haff_time", [&](double n) { return haff_time(n, e, theta0, c); }},
             };
-            std::printf("%s{\"radial_distribution\": \"%s\", \"dissipation\": \"%s\"",
-                        first_closure ? "" : ",\n", to_string(g), to_string(chi));
+            std::printf("%s{\"g_model\": \"%s\", \"chi_model\": \"%s\"", first_closure ? "" : ",\n",
+                        to_string(g), to_string(chi));
             first_closure = false;
             for (const auto& [name, f] : fs) {
                 std::printf(", \"%s\": [", name.c_str());

@@ -63,7 +63,7 @@ def test_missing_file_names_it(tmp_path):
 
 
 def test_set_overrides_as_the_cli():
-    c = granshear.Config.from_dict({"system": {"n_particles": 100}})
+    c = granshear.Config.from_dict({"system": {"n_particles": 100, "channel_width": 20.0}})
     c.set("run.t_end", 5).set("output.snapshot_format", ["csv", "vtu"])
     d = granshear.DemConfiguration(c)
     assert d.t_end == 5.0 and d.snapshot_formats == ["csv", "vtu"]

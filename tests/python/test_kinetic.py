@@ -39,9 +39,9 @@ def test_every_function_equals_the_cpp_value(ref):
     nu = np.array(ref["nu"])
     checked = 0
     for entry in ref["closures"]:
-        c = kinetic.Closures(entry["radial_distribution"], entry["dissipation"])
+        c = kinetic.Closures(entry["g_model"], entry["chi_model"])
         for name, expected in entry.items():
-            if name in ("radial_distribution", "dissipation"):
+            if name in ("g_model", "chi_model"):
                 continue
             got = python_values(name, nu, ref, c)
             assert isinstance(got, np.ndarray) and got.shape == nu.shape

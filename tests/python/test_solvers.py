@@ -16,8 +16,10 @@ def test_steady_solve_is_the_cli_profile(tmp_path):
     s = r["summary"]
     assert s["nu_center"] > s["nu_wall"]  # the dense centre of the paper
     assert s["p"] == 0.1 and s["tau"] == -0.0017
+    # configs/paper.toml (the CLI's default) has the p fitted with tangential forces
     run_cli("steady", "--out", tmp_path, "--points", "181", "-q")
     t = fields.read_csv(str(tmp_path / "steady.csv"))
+    r = steady.solve(p=0.06, grid_points=181)
     for k, col in (("y", "y"), ("nu", "nu"), ("theta", "theta"), ("u_x", "u_x"), ("q_y", "q_y")):
         assert np.array_equal(r[k], t[col]), k
     printed = steady.solve(grid_points=181, closures=kinetic.Closures(dissipation="printed"))

@@ -154,6 +154,7 @@ inline void check_report(const fs::path& dir) {
         expected.insert(L.steady(L.g_steady_run, L.g_steady_variant, "", g.suffix));
         expected.insert(L.hydro(L.g_hydro_model, "", g.suffix));
     }
+    if (!L.movie_stage.empty()) expected.insert(L.movie_stage); // the movie of a run (issue 19)
     for (const auto& name : expected) {
         ASSERT_TRUE(manifest["stages"].contains(name)) << "stage missing: " << name;
         const auto& st = manifest["stages"][name];

@@ -36,6 +36,12 @@ TEST(Reproduce, QuickRunWritesACompleteReportAndARerunReusesEveryStage) {
         EXPECT_FALSE(st["cached"].get<bool>()) << name;
     }
     std::printf("quick pipeline: %.1f s\n", first);
+    // The movie of the paper run is in report.html and plays in a real (headless) browser
+    // (issue 19: tests/python/browser_check.py, Chromium).
+    EXPECT_NE(slurp(dir / "report.html").find("<video id=\"movie-video\""), std::string::npos);
+    const auto browser = run(python() + " " + kSource + "/tests/python/browser_check.py " +
+                             (dir / "report.html").string());
+    EXPECT_EQ(browser.code, 0) << browser.output;
 
     // Rerun: nothing changed, so every successful stage is reused and only the report is drawn.
     const auto t1 = std::chrono::steady_clock::now();
