@@ -9,7 +9,7 @@ true size, coloured by speed |v| (in U/2) or spin omega on a colour scale fixed 
 movie, the channel's walls, and the time stamp.  Frames are drawn by matplotlib (one figure,
 updated in place) and piped as raw RGB to ffmpeg: H.264 in MP4 (yuv420p, +faststart: plays in
 browsers), VP9 in WebM, or a GIF through a palette; without ffmpeg a GIF is written with Pillow.
-Writes FILE (under a temporary name, renamed when complete) and movie.json beside it: frames,
+Writes FILE (under a temporary name, renamed when complete) and summary.json beside it: frames,
 times, fps, duration_s, width, height, bytes, seconds (to make it), colour scale.
 Exit code 2 for unusable input (no snapshots, unreadable file), with a message.
 """
@@ -194,6 +194,7 @@ def main():
     os.replace(tmp, a.out)
     seconds = time.perf_counter() - start
     info = {
+        "command": "movie",
         "file": a.out.name,
         "format": fmt,
         "encoder": "ffmpeg" if proc else "pillow",
@@ -210,9 +211,9 @@ def main():
         "disks": n,
         "run": str(a.run),
     }
-    tmpj = a.out.parent / "movie.json.tmp"
+    tmpj = a.out.parent / "summary.json.tmp"
     tmpj.write_text(json.dumps(info, indent=1) + "\n")
-    os.replace(tmpj, a.out.parent / "movie.json")
+    os.replace(tmpj, a.out.parent / "summary.json")
     if not a.quiet:
         print(f"movie: {a.out} ({len(frames)} frames, t = {frames[0][0]:g} to {frames[-1][0]:g}, "
               f"{info['duration_s']:.1f} s at {a.fps:g} fps, {width}x{height}, "

@@ -967,11 +967,11 @@ def parameters_text(S):
 
 
 def movie_html(movie_dir):
-    """The movie of a DEM run (`granshear movie`: movie.mp4 and movie.json in movie_dir) as an
+    """The movie of a DEM run (`granshear movie`: movie.mp4 and summary.json in movie_dir) as an
     HTML figure with the video embedded (a data URI, as the figures are), playing muted in a loop,
     and a caption with its frames, length and size; None when there is no movie."""
     movie_dir = Path(movie_dir)
-    info = read_json(movie_dir / "movie.json")
+    info = read_json(movie_dir / "summary.json")
     if not info or not (movie_dir / info.get("file", "movie.mp4")).exists():
         return None, None
     f = movie_dir / info["file"]

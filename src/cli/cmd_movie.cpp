@@ -3,7 +3,8 @@
 // browsers), WebM or an animated GIF, through ffmpeg.  This file checks the run directory and
 // the options (the box from the run's own configuration, through the library) and hands the
 // drawing to analysis/movie.py (matplotlib, as every figure of granshear), which writes
-// DIR/movie.<format> and DIR/movie.json (frames, length, size, how long it took).
+// DIR/movie.<format> and DIR/summary.json (frames, length, size, how long it took); DIR is
+// RUN_DIR/movie unless --out says otherwise.
 #include "cli/common.hpp"
 #include "cli/dem_setup.hpp"
 #include "cli/registry.hpp"
@@ -26,7 +27,7 @@ namespace fs = std::filesystem;
 
 struct MovieOptions {
     std::string run;
-    std::string out; // default: the run directory
+    std::string out; // default: RUN_DIR/movie
     std::string color = "speed";
     std::string format = "mp4";
     double fps = 10;
@@ -66,7 +67,7 @@ int run_movie(const MovieOptions& o) {
                                      "CSV snapshots: output.snapshot_format with \"csv\", "
                                      "output.snapshot_interval or output.snapshot_times)",
                                      run.string()));
-    const fs::path out = o.out.empty() ? run : fs::path(o.out);
+    const fs::path out = o.out.empty() ? run / "movie" : fs::path(o.out);
     core::ensure_directory(out);
 
     const std::string python = find_python();
@@ -118,8 +119,8 @@ Registrar reg(
         sub.add_option("run", o->run, "run directory of granshear dem (with snapshots/)")
             ->required();
         sub.add_option("--out,-o", o->out,
-                       "directory for movie.<format> and movie.json (default: the run "
-                       "directory)");
+                       "directory for movie.<format> and summary.json (default: "
+                       "RUN_DIR/movie)");
         sub.add_option("--color", o->color,
                        "colour the disks by 'speed' (|v| in U/2, default) or 'spin' (omega)");
         sub.add_option("--format", o->format,
@@ -134,7 +135,7 @@ Registrar reg(
             "One frame per CSV snapshot (snapshots/t=<time>.csv) of the run, in time order; the "
             "box and the walls from the run's config.toml.  Write snapshots for a movie with "
             "output.snapshot_interval (e.g. --set output.snapshot_interval=20 with granshear "
-            "dem).  Writes DIR/movie.<format> and DIR/movie.json (frames, duration in seconds, "
+            "dem).  Writes DIR/movie.<format> and DIR/summary.json (frames, duration in seconds, "
             "pixels, bytes, seconds taken).  Needs ffmpeg (scripts/install-deps.sh); a GIF is "
             "written with Pillow when ffmpeg is missing.  `granshear reproduce` makes the movie "
             "of the paper run (with tangential forces, to t = 3000) and embeds it in "

@@ -179,6 +179,10 @@ TEST_F(BadInput, EveryCountIsRangeCheckedBeforeAnythingIsWritten) {
     both("dem", "output.energy_interval", bad_intervals);
     both("dem", "run.checkpoint_interval", {"1e300", "-1", "nan", "1e-9", "\\\"x\\\""});
     both("dem", "fields.sample_interval", bad_intervals);
+    // issue 19: the snapshot interval (0 is "none") and formats; 1e-3 gives 380000 snapshots
+    both("dem", "output.snapshot_interval", {"1e300", "-1", "nan", "inf", "1e-9", "1e-3", "[1]"});
+    both("dem", "output.snapshot_format",
+         {"\\\"png\\\"", "[]", "[1]", "3", "[\\\"csv\\\",\\\"pdf\\\"]"});
     both("dem", "fields.window", {"1e300", "-1", "inf", "\\\"w\\\""});
     both("dem", "fields.steady_start", {"1e300", "-1", "nan"});
     both("dem", "fields.steady_blocks", {"0", "1", "1001", "1e300", "2.5", big, "-3"});

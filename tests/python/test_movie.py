@@ -33,22 +33,24 @@ def ffprobe(path):
 def test_movie_has_a_frame_per_snapshot(run_dir):
     r = run_cli("movie", run_dir)
     assert "21 frames" in r.stdout
-    info = json.loads((run_dir / "movie.json").read_text())
+    info = json.loads((run_dir / "movie" / "summary.json").read_text())
     assert info["frames"] == 21 and info["times"][0] == 0 and info["times"][-1] == 2
     assert info["duration_s"] == pytest.approx(2.1)
-    s = ffprobe(run_dir / "movie.mp4")
+    s = ffprobe(run_dir / "movie" / "movie.mp4")
     assert s["codec_name"] == "h264" and s["pix_fmt"] == "yuv420p"
     assert int(s["nb_read_frames"]) == 21
     assert (int(s["width"]), int(s["height"])) == (info["width"], info["height"])
-    assert info["bytes"] == (run_dir / "movie.mp4").stat().st_size
-    assert not list(run_dir.glob("*.tmp*"))
+    assert info["bytes"] == (run_dir / "movie" / "movie.mp4").stat().st_size
+    assert not list((run_dir / "movie").glob("*.tmp*"))
+    assert (run_dir / "summary.json").exists()  # the run's own summary is untouched
+    assert json.loads((run_dir / "summary.json").read_text())["command"] == "dem"
 
 
 def test_gif_coloured_by_spin(run_dir, tmp_path):
     run_cli("movie", run_dir, "--out", tmp_path, "--format", "gif", "--color", "spin",
             "--size", "200", "--t-max", "1", "-q")
     assert (tmp_path / "movie.gif").read_bytes()[:6] == b"GIF89a"
-    info = json.loads((tmp_path / "movie.json").read_text())
+    info = json.loads((tmp_path / "summary.json").read_text())
     assert info["frames"] == 11 and info["color"] == "spin"
     lo, hi = info["color_range"]
     assert lo == -hi < 0
@@ -79,7 +81,7 @@ def test_report_movie_plays_in_a_real_browser(run_dir, tmp_path):
     run_cli("movie", run_dir, "-q")
     sys.path.insert(0, str(SOURCE / "analysis"))
     import reproduce_report
-    figure, caption = reproduce_report.movie_html(run_dir)
+    figure, caption = reproduce_report.movie_html(run_dir / "movie")
     assert "21 snapshots" in caption
     page = tmp_path / "report.html"
     page.write_text(f"<!DOCTYPE html><html><body><h1>movie</h1>{figure}</body></html>")
