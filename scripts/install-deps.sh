@@ -3,7 +3,7 @@
 # Idempotent: packages already present are not reinstalled; apt-get runs only if one is missing.
 # slurm-wlm and munge: the test of `granshear sweep --submit slurm` runs a real one-node cluster
 # (scripts/slurm-local.sh); granshear itself does not need them.
-# pybind11-dev and python3-pybind11: the Python module `granshear` (docs/python.md); python3-pytest
+# python3-dev, pybind11-dev and python3-pybind11: the Python module `granshear` (docs/python.md); python3-pytest
 # runs its tests.  ffmpeg: `granshear movie` (MP4).  python3-vtk9 and python3-ase: the tests read
 # the ParaView (.vtu/.pvd) and OVITO (extended XYZ) snapshots with VTK's and ASE's own readers;
 # chromium: the test that the report's movie plays in a real (headless) browser.
@@ -14,7 +14,7 @@ packages=(
   libeigen3-dev libboost-dev libboost-math-dev libsundials-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-matplotlib
-  pybind11-dev python3-pybind11 python3-pytest
+  python3-dev pybind11-dev python3-pybind11 python3-pytest
   ffmpeg python3-vtk9 python3-ase chromium
   clang clang-format
   slurm-wlm munge

@@ -1,8 +1,9 @@
-# The Python module `granshear` (docs/python.md; NO_EXTRAS: no LTO, to keep the build short): pybind11 bindings of the same libraries the
-# CLI links (granshear_config for the configurations and the run set-up, the driver, dem,
+# The Python module `granshear` (docs/python.md): pybind11 bindings of the same libraries the CLI
+# links (granshear_config for the configurations and the run set-up, the driver, dem,
 # fields, kinetic, steady, hydro), nothing implemented here.  Built for Debian's
 # /usr/bin/python3 into build/<preset>/python/; import with
 #   PYTHONPATH=build/release/python /usr/bin/python3 -c "import granshear"
+# (NO_EXTRAS: no link-time optimisation of the bindings, which keeps the build short.)
 pybind11_add_module(granshear_python MODULE NO_EXTRAS module.cpp config.cpp dem.cpp fields.cpp kinetic.cpp
                     solvers.cpp)
 set_target_properties(granshear_python PROPERTIES OUTPUT_NAME granshear
