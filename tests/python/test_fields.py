@@ -52,3 +52,27 @@ def test_accumulators_average_states_and_check_arguments():
         fields.profile({"x": [1.0, 2.0], "y": [0.0], "vx": [0.0], "vy": [0.0]}, lx=10, ly=10)
     with pytest.raises(granshear.ConfigError, match="config.toml"):
         fields.read_run("/")
+
+
+def test_profile_of_a_sheared_box_is_the_runs_profile(tmp_path):
+    """In a Lees-Edwards box the fields see every disk in the box (its image), on a periodic grid,
+    as the run's observer does."""
+    cfg = {"system": {"boundary": "lees_edwards", "n_particles": 600, "area_fraction": 0.25,
+                      "shear_rate": 0.2},
+           "run": {"t_end": 1.8, "threads": 1},
+           "output": {"snapshot_times": []},
+           "fields": {"times": [1.8], "window": 0.0, "slab_width": 2.0}}
+    run = granshear.Run(cfg, str(tmp_path))
+    run.run()
+    sim = run.simulation
+    lx, ly = sim.box
+    y = np.asarray(sim.y)
+    # (at t = 1.8 a disk has crossed y = +-L_y/2 since the last rebuild: in the engine's arrays
+    # it lies outside the box, and its image in the box moves at u_x -+ shear_rate L_y)
+    assert (np.abs(y) > ly / 2).sum() == 1
+    ours = fields.SlabProfiles(sim, slab_width=2.0)
+    ours.add(sim)
+    ours = ours.profile()
+    theirs = fields.read_run(str(tmp_path))["profiles"][1.8]
+    for col in ("y", "nu", "u_x", "theta", "P_xy", "P_yy", "counts"):
+        assert np.array_equal(ours[col], theirs[col]), col
