@@ -348,20 +348,31 @@ summary.json, checkpoints).  run() goes to run.t_end and finishes the run (summa
                const std::function<void(double, double)>& progress,
                const std::function<bool()>& stop) {
                 if (r.finished) throw InputError("run: this run has finished");
-                bool interrupted_by_signal = false;
+                // A Python exception in a callback, or Ctrl-C (KeyboardInterrupt, raised by the
+                // signal check or inside a callback), stops the run at the next chunk with a
+                // checkpoint written, then propagates.
+                std::optional<py::error_already_set> pending;
                 auto ask_stop = [&]() {
                     py::gil_scoped_acquire gil;
-                    if (PyErr_CheckSignals() != 0) {
-                        interrupted_by_signal = true;
+                    if (pending) return true;
+                    try {
+                        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+                        return stop ? stop() : false;
+                    } catch (py::error_already_set& e) {
+                        pending = std::move(e);
                         return true;
                     }
-                    return stop ? stop() : false;
                 };
                 std::function<void(double, double)> tell;
                 if (progress)
                     tell = [&](double t, double t_end) {
                         py::gil_scoped_acquire gil;
-                        progress(t, t_end);
+                        if (pending) return;
+                        try {
+                            progress(t, t_end);
+                        } catch (py::error_already_set& e) {
+                            pending = std::move(e);
+                        }
                     };
                 driver::DemRun::Outcome o;
                 {
@@ -373,7 +384,7 @@ summary.json, checkpoints).  run() goes to run.t_end and finishes the run (summa
                     r.run->finish();
                     r.finished = true;
                 }
-                if (interrupted_by_signal) throw py::error_already_set();
+                if (pending) throw *pending;
                 if (o == driver::DemRun::Outcome::blew_up)
                     throw BlewUp(fmt::format(
                         "the run stopped: {}. The outputs so far and the last checkpoint (if "
@@ -385,7 +396,9 @@ summary.json, checkpoints).  run() goes to run.t_end and finishes the run (summa
             "Advances to run.t_end (then finishes: summary.json, checkpoint removed) or to "
             "`until` (paused).  progress(t, t_end) is called after each chunk of steps; "
             "stop() returning True writes a checkpoint and returns 'interrupted'.  Returns "
-            "'finished', 'paused' or 'interrupted'; raises SimulationBlewUp when the run "
+            "'finished', 'paused' or 'interrupted'; an exception raised by a callback (and "
+            "Ctrl-C's KeyboardInterrupt) stops the run with a checkpoint written and is raised "
+            "again.  Raises SimulationBlewUp when the run "
             "stops on a blow-up (NaN, overlap, a disk outside the channel).")
         .def_property_readonly(
             "simulation", [](PyRun& r) -> Simulation& { return r.run->simulation(); },

@@ -25,3 +25,25 @@ def test_interrupted_and_resumed_run_writes_the_same_bytes(paper_toml, tmp_path)
     for rel in files:
         if rel.name != "summary.json":
             assert (whole / rel).read_bytes() == (part / rel).read_bytes(), rel
+
+
+def test_ctrl_c_writes_a_checkpoint_and_raises_keyboard_interrupt(paper_toml, tmp_path):
+    import os
+    import signal
+
+    import pytest
+    cfg = granshear.Config.load(str(paper_toml), sets=SETS)
+    r = granshear.Run(cfg, str(tmp_path))
+    sent = []
+
+    def progress(t, t_end):
+        if t >= 1.0 and not sent:
+            sent.append(t)
+            os.kill(os.getpid(), signal.SIGINT)  # as Ctrl-C does
+
+    with pytest.raises(KeyboardInterrupt):
+        r.run(progress=progress)
+    assert (tmp_path / "checkpoint.bin").exists() and not r.finished
+    t_stop = r.simulation.time
+    assert sent[0] <= t_stop < 3.0
+    assert granshear.Run.resume(str(tmp_path)).run() == "finished"
