@@ -149,7 +149,7 @@ def main():
     ffmpeg = shutil.which("ffmpeg")
     rate = f"{a.fps:g}"
     encoder = {
-        "mp4": ["-c:v", "libx264", "-pix_fmt", "yuv420p", "-crf", "23", "-preset", "veryfast",
+        "mp4": ["-c:v", "libx264", "-pix_fmt", "yuv420p", "-crf", "28", "-preset", "veryfast",
                 "-movflags", "+faststart"],
         "webm": ["-c:v", "libvpx-vp9", "-pix_fmt", "yuv420p", "-b:v", "0", "-crf", "33",
                  "-deadline", "realtime", "-cpu-used", "8"],
