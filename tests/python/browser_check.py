@@ -4,8 +4,10 @@ headless Chromium (Debian's /usr/bin/chromium), reads the state back with --dump
 seconds of (virtual) time, and takes a screenshot of the movie playing.
 
 Usage: browser_check.py REPORT.html [--screenshot PNG] [--seconds S]
-Prints the video's state as JSON; exit 0 when it plays (currentTime > 0.5 s, not paused, frames
-decoded, no media error), 1 when it does not, 3 when no browser is installed.
+Prints the video's state as JSON; exit 0 when it plays (its clock passed 0.5 s, not paused, at
+least three distinct frames decoded, no media error; a short movie may be back at 0 in its loop), 1 when it does not, 3 when no browser is
+installed.  The screenshot shows the probe's panel (the state, and the video's current frame
+copied into a canvas) over the report scrolled to the movie.
 """
 import argparse
 import json
@@ -18,15 +20,46 @@ import tempfile
 from pathlib import Path
 
 PROBE = """<script>(function(){
+  // Brings the movie into view once the page is laid out (by shifting the page up: a scrolled
+  // page comes out blank in headless screenshots), copies the
+  // video's current frame into a canvas every 100 ms, counts the distinct frames decoded, and
+  // shows and records the video element's state (a panel in the screenshot; JSON for --dump-dom).
   var v = document.getElementById('movie-video');
-  if (v) v.scrollIntoView();
+  var panel = document.createElement('div');
+  panel.style.cssText = 'position:fixed;right:8px;top:8px;background:#ffe;border:2px solid #c00;' +
+    'padding:6px;font:13px monospace;z-index:99';
+  var canvas = document.createElement('canvas'); canvas.width = 290; canvas.height = 263;
+  var text = document.createElement('div');
   var out = document.createElement('pre'); out.id = 'granshear-probe'; out.style.display = 'none';
+  panel.appendChild(text); panel.appendChild(canvas);
+  document.documentElement.appendChild(panel); // (outside the shifted body)
   document.body.appendChild(out);
+  var seen = {}, distinct = 0, maxTime = 0;
+  function show() {
+    if (!v) return;
+    document.body.style.transform = '';
+    var top = v.getBoundingClientRect().top - 60;
+    document.body.style.transform = 'translateY(' + (-top) + 'px)';
+  }
+  window.addEventListener('load', function(){ show(); setTimeout(show, 500); });
   setInterval(function(){
-    out.textContent = 'PROBE' + JSON.stringify(v ? {found: true, tag: v.tagName,
-      currentTime: v.currentTime, paused: v.paused, readyState: v.readyState,
-      videoWidth: v.videoWidth, videoHeight: v.videoHeight, duration: v.duration,
-      error: v.error ? v.error.code : null} : {found: false}) + 'PROBE';
+    if (v && v.readyState >= 2 && v.tagName == 'VIDEO') {
+      var ctx = canvas.getContext('2d');
+      ctx.drawImage(v, 0, 0, canvas.width, canvas.height);
+      var d = ctx.getImageData(0, 0, canvas.width, canvas.height).data, h = 0;
+      for (var i = 0; i < d.length; i += 7) h = (h * 31 + d[i]) % 1000000007;
+      if (!seen[h]) { seen[h] = 1; distinct++; }
+    }
+    if (v && v.currentTime > maxTime) maxTime = v.currentTime;
+    var st = v ? {found: true, tag: v.tagName, currentTime: v.currentTime, maxTime: maxTime,
+      paused: v.paused,
+      readyState: v.readyState, videoWidth: v.videoWidth, videoHeight: v.videoHeight,
+      duration: v.duration, error: v.error ? v.error.code : null, distinct_frames: distinct}
+      : {found: false};
+    text.textContent = 'probe: video ' + (v ? (v.paused ? 'paused' : 'playing') + ' at t = ' +
+      v.currentTime.toFixed(2) + ' s of ' + v.duration.toFixed(1) + ' s, ' + distinct +
+      ' distinct frames decoded; its current frame:' : 'not found');
+    out.textContent = 'PROBE' + JSON.stringify(st) + 'PROBE';
   }, 100);
 })();</script>"""
 
@@ -80,8 +113,8 @@ def main():
             state["screenshot_bytes"] = a.screenshot.stat().st_size if a.screenshot.exists() else 0
     print(json.dumps(state))
     plays = (state.get("found") and state.get("error") is None and not state.get("paused")
-             and state.get("currentTime", 0) > 0.5 and state.get("readyState", 0) >= 2
-             and state.get("videoWidth", 0) > 0)
+             and state.get("maxTime", 0) > 0.5 and state.get("videoWidth", 0) > 0
+             and state.get("distinct_frames", 0) >= 3)
     return 0 if plays else 1
 
 

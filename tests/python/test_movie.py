@@ -90,5 +90,11 @@ def test_report_movie_plays_in_a_real_browser(run_dir, tmp_path):
                         str(page), "--screenshot", str(shot)], capture_output=True, text=True)
     assert r.returncode == 0, r.stdout + r.stderr
     state = json.loads(r.stdout)
-    assert state["tag"] == "VIDEO" and state["currentTime"] > 0.5 and not state["paused"]
-    assert shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and state["screenshot_bytes"] > 5000
+    assert state["tag"] == "VIDEO" and state["maxTime"] > 0.5 and not state["paused"]
+    assert state["distinct_frames"] >= 3  # the decoded picture changes: it plays
+    # the screenshot shows the movie (a blank page is all white)
+    import numpy as np
+    from PIL import Image
+    pixels = np.asarray(Image.open(shot).convert("L"))
+    assert pixels.shape == (1000, 1280)
+    assert np.mean(pixels < 200) > 0.02, "the screenshot is (nearly) blank"
