@@ -44,7 +44,18 @@ target_link_libraries(granshear PRIVATE granshear_config ${_libs} CLI11::CLI11 f
 target_compile_definitions(granshear PRIVATE GRANSHEAR_SOURCE_DIR="${GRANSHEAR_SOURCE_DIR}"
                                              GRANSHEAR_VERSION="${PROJECT_VERSION}")
 
-# The Python module `granshear` (pybind11): build/<preset>/python/granshear*.so.
-if(GRANSHEAR_PYTHON)
+# The Python module `granshear` (pybind11): build/<preset>/python/granshear*.so; it needs every
+# library it binds (a build that leaves modules out, such as the fuzzing one, has no module).
+# Not in the asan preset: a sanitized module would need the sanitizer runtime preloaded into
+# Python.
+set(_py_needs granshear_config granshear_driver granshear_fields granshear_kinetic
+              granshear_steady granshear_hydro granshear_dem granshear_core)
+set(_py_ok ${GRANSHEAR_PYTHON})
+foreach(t ${_py_needs})
+  if(NOT TARGET ${t})
+    set(_py_ok OFF)
+  endif()
+endforeach()
+if(_py_ok)
   add_subdirectory(python)
 endif()

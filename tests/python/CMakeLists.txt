@@ -1,7 +1,7 @@
 # The Python module's tests (pytest, Debian's python3-pytest), one CTest test per file so that
 # ctest runs them in parallel; they import the module built into build/<preset>/python and run
 # the granshear binary where they compare with the CLI.
-if(NOT GRANSHEAR_PYTHON)
+if(NOT TARGET granshear_python)
   return()
 endif()
 # The kinetic library's values from C++, compared with the module's (test_kinetic.py).
