@@ -99,6 +99,12 @@ struct PyRun {
 } // namespace
 
 void bind_dem(py::module_& m) {
+    // A property that is a read-only view of one state array (the views keep `self` alive).
+    const auto view_of = [](const char* name) {
+        return [name](py::object self) {
+            return readonly_view(state_array(self.cast<const Simulation&>(), name), self);
+        };
+    };
     py::register_exception<BlewUp>(m, "SimulationBlewUp", PyExc_RuntimeError);
 
     py::class_<Simulation>(m, "Simulation", R"doc(
@@ -159,45 +165,33 @@ state_in_box() gives every disk in the box (a copy).
             },
             py::arg("n") = 1, "Advances n time steps.")
         .def("run", &run_until, py::arg("until"), "Advances to the step nearest time `until`.")
-        .def_property_readonly("time", &Simulation::time)
-        .def_property_readonly("step_count", &Simulation::step_count)
-        .def_property_readonly("dt", [](const Simulation& s) { return s.params().dt; })
-        .def_property_readonly("n_particles",
-                               [](const Simulation& s) { return s.particles().size(); })
+        .def_property_readonly("time", &Simulation::time, "Simulation time (2 sigma/U).")
+        .def_property_readonly("step_count", &Simulation::step_count, "Time steps done.")
         .def_property_readonly(
-            "boundary", [](const Simulation& s) { return dem::to_string(s.boundary_kind()); })
+            "dt", [](const Simulation& s) { return s.params().dt; }, "The time step.")
+        .def_property_readonly(
+            "n_particles", [](const Simulation& s) { return s.particles().size(); },
+            "Number of disks.")
+        .def_property_readonly(
+            "boundary", [](const Simulation& s) { return dem::to_string(s.boundary_kind()); },
+            "'walls' (the channel), 'periodic' or 'lees_edwards'.")
         .def_property_readonly(
             "box", [](const Simulation& s) { return py::make_tuple(s.box().lx, s.box().ly); },
             "(L_x, L_y) in sigma; y runs over [-L_y/2, L_y/2].")
-        .def_property_readonly("x",
-                               [](py::object self) {
-                                   return readonly_view(
-                                       state_array(self.cast<const Simulation&>(), "x"), self);
-                               })
-        .def_property_readonly("y",
-                               [](py::object self) {
-                                   return readonly_view(
-                                       state_array(self.cast<const Simulation&>(), "y"), self);
-                               })
-        .def_property_readonly("vx",
-                               [](py::object self) {
-                                   return readonly_view(
-                                       state_array(self.cast<const Simulation&>(), "vx"), self);
-                               })
-        .def_property_readonly("vy",
-                               [](py::object self) {
-                                   return readonly_view(
-                                       state_array(self.cast<const Simulation&>(), "vy"), self);
-                               })
-        .def_property_readonly("omega",
-                               [](py::object self) {
-                                   return readonly_view(
-                                       state_array(self.cast<const Simulation&>(), "omega"), self);
-                               })
-        .def_property_readonly("ids",
-                               [](py::object self) {
-                                   return readonly_view(self.cast<const Simulation&>().ids(), self);
-                               })
+        .def_property_readonly("x", view_of("x"),
+                               "Positions x (read-only view, no copy; in the channel x is not "
+                               "wrapped into [0, L_x) between neighbour-list rebuilds).")
+        .def_property_readonly("y", view_of("y"), "Positions y (read-only view, no copy).")
+        .def_property_readonly("vx", view_of("vx"), "Velocities x in U/2 (read-only view).")
+        .def_property_readonly("vy", view_of("vy"), "Velocities y in U/2 (read-only view).")
+        .def_property_readonly("omega", view_of("omega"), "Spins (read-only view, no copy).")
+        .def_property_readonly(
+            "ids",
+            [](py::object self) {
+                return readonly_view(self.cast<const Simulation&>().ids(), self);
+            },
+            "The identity (index in the initial state) of the disk at each position of the "
+            "arrays (read-only view).")
         .def(
             "data_address",
             [](const Simulation& s, const std::string& name) {
