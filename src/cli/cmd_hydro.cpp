@@ -48,13 +48,11 @@ std::string time_label(double t) {
 }
 
 hydro::HydroModel parse_model(core::Config& cfg, const std::string& s) {
-    if (s == "full") return hydro::HydroModel::full;
-    if (s == "simplified") return hydro::HydroModel::simplified;
+    if (const auto m = hydro::parse_hydro_model(s)) return *m;
     cfg.fail("hydro.model", fmt::format("'{}' is not one of full, simplified", s));
 }
 hydro::IntegratorKind parse_integrator(core::Config& cfg, const std::string& s) {
-    if (s == "rk4") return hydro::IntegratorKind::rk4;
-    if (s == "cvode") return hydro::IntegratorKind::cvode;
+    if (const auto k = hydro::parse_integrator_kind(s)) return *k;
     cfg.fail("hydro.integrator", fmt::format("'{}' is not one of rk4, cvode", s));
 }
 

@@ -14,6 +14,11 @@ namespace gs::hydro {
 const char* to_string(HydroModel m) {
     return m == HydroModel::full ? "full" : "simplified";
 }
+std::optional<HydroModel> parse_hydro_model(std::string_view name) {
+    for (auto m : {HydroModel::full, HydroModel::simplified})
+        if (name == to_string(m)) return m;
+    return std::nullopt;
+}
 
 HydroSystem::HydroSystem(HydroModel model, HydroGrid grid, ModelParameters params)
     : model_(model), grid_(grid), params_(params) {

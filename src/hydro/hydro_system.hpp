@@ -27,13 +27,17 @@
 #include "kinetic/wall_conditions.hpp"
 
 #include <cstddef>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace gs::hydro {
 
 enum class HydroModel { full, simplified };
 const char* to_string(HydroModel m);
+// The model of a name ("full", "simplified"; to_string's), none for another name.
+std::optional<HydroModel> parse_hydro_model(std::string_view name);
 
 struct HydroGrid {
     double channel_width = 180.0; // Delta (in sigma)

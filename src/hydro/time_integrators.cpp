@@ -16,6 +16,11 @@ namespace gs::hydro {
 const char* to_string(IntegratorKind k) {
     return k == IntegratorKind::rk4 ? "rk4" : "cvode";
 }
+std::optional<IntegratorKind> parse_integrator_kind(std::string_view name) {
+    for (auto k : {IntegratorKind::rk4, IntegratorKind::cvode})
+        if (name == to_string(k)) return k;
+    return std::nullopt;
+}
 
 namespace {
 

@@ -9,13 +9,17 @@
 #include "hydro/hydro_system.hpp"
 
 #include <memory>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace gs::hydro {
 
 enum class IntegratorKind { rk4, cvode };
 const char* to_string(IntegratorKind k);
+// The integrator of a name ("rk4", "cvode"; to_string's), none for another name.
+std::optional<IntegratorKind> parse_integrator_kind(std::string_view name);
 
 struct IntegratorSettings {
     IntegratorKind kind = IntegratorKind::rk4;

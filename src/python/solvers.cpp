@@ -325,19 +325,15 @@ the Johnson-Jackson walls.  Defaults are the paper's.
            const std::function<void(double, py::dict)>& callback,
            const std::function<void(double, long, double)>& progress) {
             hydro::HydroParameters p;
-            if (model == "full")
-                p.model = hydro::HydroModel::full;
-            else if (model == "simplified")
-                p.model = hydro::HydroModel::simplified;
-            else
+            const auto hydro_model = hydro::parse_hydro_model(model);
+            if (!hydro_model)
                 throw InputError(fmt::format("model: '{}' is not one of full, simplified", model));
-            if (integrator == "rk4")
-                p.integrator.kind = hydro::IntegratorKind::rk4;
-            else if (integrator == "cvode")
-                p.integrator.kind = hydro::IntegratorKind::cvode;
-            else
+            p.model = *hydro_model;
+            const auto kind = hydro::parse_integrator_kind(integrator);
+            if (!kind)
                 throw InputError(
                     fmt::format("integrator: '{}' is not one of rk4, cvode", integrator));
+            p.integrator.kind = *kind;
             p.grid = grid_of(width, intervals);
             p.physics.restitution = e;
             p.physics.closures = c;

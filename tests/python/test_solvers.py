@@ -55,6 +55,8 @@ def test_hydro_runs_with_a_callback_per_output_time():
     np.testing.assert_array_equal(seen[0][1]["nu"], init["nu"])
     with pytest.raises(granshear.ConfigError, match="model"):
         hydro.run(init, model="exact", channel_width=60.0, intervals=30)
+    with pytest.raises(granshear.ConfigError, match="integrator: 'euler'"):
+        hydro.run(init, integrator="euler", channel_width=60.0, intervals=30)
     with pytest.raises(RuntimeError, match="stop here"):
         def boom(t, p):
             raise RuntimeError("stop here")
