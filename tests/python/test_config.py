@@ -16,6 +16,22 @@ BAD = [
 ]
 
 
+def test_the_readmes_import_line_works():
+    """The one line the README documents (its "Python" section) imports the module built here."""
+    import os
+    import subprocess
+    from conftest import BUILD, SOURCE
+    readme = (SOURCE / "README.md").read_text()
+    section = readme[readme.index("## Python"):]
+    line = next(l for l in section.splitlines() if l.startswith("PYTHONPATH="))
+    assert 'import granshear"' in line
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    cmd = line.replace("PYTHONPATH=build/release/python", f"PYTHONPATH={BUILD / 'python'}")
+    r = subprocess.run(["bash", "-c", cmd + " && echo imported"], cwd=SOURCE, env=env,
+                       capture_output=True, text=True)
+    assert r.returncode == 0 and r.stdout.strip() == "imported", r.stderr
+
+
 def test_import_and_version():
     assert granshear.__version__
     assert issubclass(granshear.ConfigError, ValueError)
