@@ -15,10 +15,26 @@ const char* to_string(HydroModel m) {
     return m == HydroModel::full ? "full" : "simplified";
 }
 
+const char* to_string(HydroBoundary b) {
+    switch (b) {
+    case HydroBoundary::walls:
+        return "walls";
+    case HydroBoundary::periodic:
+        return "periodic";
+    case HydroBoundary::sheared_periodic:
+        return "sheared_periodic";
+    }
+    return "?";
+}
+
 HydroSystem::HydroSystem(HydroModel model, HydroGrid grid, ModelParameters params)
     : model_(model), grid_(grid), params_(params) {
     if (grid_.intervals < 4) throw std::invalid_argument("hydro grid: need at least 4 intervals");
     if (!(grid_.channel_width > 0.0)) throw std::invalid_argument("hydro grid: width <= 0");
+    if (grid_.periodic() && model_ != HydroModel::full)
+        throw std::invalid_argument("hydro: periodic domains support the full model only");
+    if (grid_.boundary == HydroBoundary::sheared_periodic && !std::isfinite(params_.shear_rate))
+        throw std::invalid_argument("hydro: the shear rate is not finite");
     const std::size_t n = grid_.nodes(), m = grid_.intervals;
     for (auto* v : {&ws_.nu, &ws_.u_x, &ws_.u_y, &ws_.theta, &ws_.specific_energy, &ws_.p_yy,
                     &ws_.chi, &ws_.eta_t, &ws_.kappa_t, &ws_.lambda_t, &ws_.div_u})
@@ -35,12 +51,16 @@ std::vector<double> HydroSystem::pack(const FieldProfile& f) const {
                 fmt::format("hydro: profile has {} points, the grid {}", v->size(), n));
     std::vector<double> s(state_size(), 0.0);
     for (int j = 0; j < grid_.intervals; ++j)
-        s[index_face_uy(j)] = 0.5 * (f.u_y[j] + f.u_y[j + 1]);
+        s[index_face_uy(j)] = 0.5 * (f.u_y[j] + f.u_y[right_node(j)]);
     for (int j = 0; j < n; ++j) {
         s[index_nu(j)] = f.nu[j];
         if (model_ == HydroModel::full) {
-            const double vl = j > 0 ? s[index_face_uy(j - 1)] : -s[index_face_uy(0)];
-            const double vr = j < grid_.intervals ? s[index_face_uy(j)] : -s[index_face_uy(j - 1)];
+            const double vl = grid_.periodic()
+                                  ? s[index_face_uy(face_left(j))]
+                                  : (j > 0 ? s[index_face_uy(j - 1)] : -s[index_face_uy(0)]);
+            const double vr = grid_.periodic() ? s[index_face_uy(face_right(j))]
+                                               : (j < grid_.intervals ? s[index_face_uy(j)]
+                                                                      : -s[index_face_uy(j - 1)]);
             const double uy = 0.5 * (vl + vr);
             s[index_a(j)] = f.nu[j] * f.u_x[j];
             s[index_b(j)] = 0.5 * f.nu[j] * (f.u_x[j] * f.u_x[j] + uy * uy + f.theta[j]);
@@ -52,8 +72,24 @@ std::vector<double> HydroSystem::pack(const FieldProfile& f) const {
     return s;
 }
 
+int HydroSystem::right_node(int f) const {
+    return grid_.periodic() && f == grid_.intervals - 1 ? 0 : f + 1;
+}
+int HydroSystem::face_left(int j) const {
+    return j > 0 ? j - 1 : grid_.intervals - 1;
+}
+int HydroSystem::face_right(int j) const {
+    return j;
+}
+double HydroSystem::seam_shift(int f) const {
+    return grid_.boundary == HydroBoundary::sheared_periodic && f == grid_.intervals - 1
+               ? params_.shear_rate * grid_.channel_width
+               : 0.0;
+}
+
 // Nodal primitive fields from the state; u_y at node j is the mean of its two faces, with the
-// mirror faces u_y(-1/2) = -u_y(1/2), u_y(N+1/2) = -u_y(N-1/2) (u_y = 0 at the walls).
+// mirror faces u_y(-1/2) = -u_y(1/2), u_y(N+1/2) = -u_y(N-1/2) (u_y = 0 at the walls), or the
+// periodic neighbours.
 bool HydroSystem::primitives(const double* s, std::string* reason) const {
     auto& w = ws_;
     const int N = grid_.intervals;
@@ -66,10 +102,13 @@ bool HydroSystem::primitives(const double* s, std::string* reason) const {
             return false;
         }
     }
-    for (int j = 0; j <= N; ++j) {
+    const bool periodic = grid_.periodic();
+    for (int j = 0; j < grid_.nodes(); ++j) {
         const double nu = s[index_nu(j)];
-        const double vl = j > 0 ? w.u_y_face[j - 1] : -w.u_y_face[0];
-        const double vr = j < N ? w.u_y_face[j] : -w.u_y_face[N - 1];
+        const double vl =
+            periodic ? w.u_y_face[face_left(j)] : (j > 0 ? w.u_y_face[j - 1] : -w.u_y_face[0]);
+        const double vr =
+            periodic ? w.u_y_face[face_right(j)] : (j < N ? w.u_y_face[j] : -w.u_y_face[N - 1]);
         const double uy = 0.5 * (vl + vr);
         double ux, theta;
         if (model_ == HydroModel::full) {
@@ -112,13 +151,16 @@ void HydroSystem::evaluate_fluxes() const {
     const double e = params_.restitution;
     const bool full = model_ == HydroModel::full;
     const bool inelastic_gradients = full || params_.simplified_keeps_inelastic_gradients;
-    for (int j = 0; j <= N; ++j) {
+    const bool periodic = grid_.periodic();
+    for (int j = 0; j < grid_.nodes(); ++j) {
         const double nu = w.nu[j], theta = w.theta[j], st = std::sqrt(theta);
         const auto& cl = params_.closures;
         const auto c = kinetic::jenkins_richman(nu, e, cl);
         // du_y/dy on the node from its two faces (mirror faces at the walls).
-        const double vl = j > 0 ? w.u_y_face[j - 1] : -w.u_y_face[0];
-        const double vr = j < N ? w.u_y_face[j] : -w.u_y_face[N - 1];
+        const double vl =
+            periodic ? w.u_y_face[face_left(j)] : (j > 0 ? w.u_y_face[j - 1] : -w.u_y_face[0]);
+        const double vr =
+            periodic ? w.u_y_face[face_right(j)] : (j < N ? w.u_y_face[j] : -w.u_y_face[N - 1]);
         const double div = (vr - vl) / h;
         w.div_u[j] = div;
         w.eta_t[j] = c.eta * st;
@@ -135,14 +177,19 @@ void HydroSystem::evaluate_fluxes() const {
             kinetic::collisional_dissipation(nu, theta, inelastic_gradients ? div : 0.0, e, cl);
     }
     for (int f = 0; f < N; ++f) {
-        const int l = f, r = f + 1;
+        const int l = f, r = right_node(f);
         w.nu_face[f] = 0.5 * (w.nu[l] + w.nu[r]);
         w.mass_flux[f] = w.nu_face[f] * w.u_y_face[f];
-        // P_yx = -(eta/2) theta^1/2 du_x/dy (P_ij with D_xy = (du_x/dy)/2)
-        w.p_yx[f] = -0.25 * (w.eta_t[l] + w.eta_t[r]) * (w.u_x[r] - w.u_x[l]) / h;
+        // P_yx = -(eta/2) theta^1/2 du_x/dy (P_ij with D_xy = (du_x/dy)/2); across the seam of
+        // a sheared domain the right node is seen from the left one's frame (seam_shift).
+        w.p_yx[f] = -0.25 * (w.eta_t[l] + w.eta_t[r]) * (w.u_x[r] + seam_shift(f) - w.u_x[l]) / h;
         // q_y = -kappa theta^1/2 dtheta/dy - lambda theta^3/2 dnu/dy
         w.q[f] = -0.5 * (w.kappa_t[l] + w.kappa_t[r]) * (w.theta[r] - w.theta[l]) / h -
                  0.5 * (w.lambda_t[l] + w.lambda_t[r]) * (w.nu[r] - w.nu[l]) / h;
+    }
+    if (periodic) {
+        w.bottom = w.top = WallExchange{};
+        return;
     }
     const double uw = params_.wall_velocity;
     w.bottom = kinetic::johnson_jackson_exchange(params_.wall, -uw, w.nu[0], w.u_x[0], w.theta[0],
@@ -158,6 +205,10 @@ bool HydroSystem::valid(const double* state, std::string* reason) const {
 bool HydroSystem::rhs(const double* s, double* rate, std::string* reason) const {
     if (!primitives(s, reason)) return false;
     evaluate_fluxes();
+    if (grid_.periodic()) {
+        periodic_rhs(rate);
+        return true;
+    }
     const auto& w = ws_;
     const int N = grid_.intervals;
     const double h = grid_.spacing();
@@ -252,12 +303,65 @@ bool HydroSystem::rhs(const double* s, double* rate, std::string* reason) const 
     return true;
 }
 
+// The full model on a periodic or sheared-periodic domain (docs/stability.md section 6): the
+// same face fluxes as with walls; the seam's fluxes are computed in the frame of node N-1 and
+// enter node 0 Galilean-transformed by V = -shear_rate Delta:
+//   F^m' = F^m + V (mass flux),  F^E' = F^E + V F^m + (V^2/2)(mass flux).
+// The energy the sliding images give the gas, F^E' - F^E, is the budget's "wall work".
+void HydroSystem::periodic_rhs(double* rate) const {
+    const auto& w = ws_;
+    const int N = grid_.intervals;
+    const double h = grid_.spacing();
+    for (int j = 0; j < N; ++j)
+        rate[index_nu(j)] = (w.mass_flux[face_left(j)] - w.mass_flux[j]) / h;
+    for (int f = 0; f < N; ++f) {
+        const int l = f, r = right_node(f);
+        const double vl = w.u_y_face[face_left(l)], vr = w.u_y_face[face_right(r)];
+        rate[index_face_uy(f)] =
+            -(w.p_yy[r] - w.p_yy[l]) / (h * w.nu_face[f]) - w.u_y_face[f] * (vr - vl) / (2.0 * h);
+    }
+    // Face fluxes in the frame of the face's left node.
+    auto momentum_flux = [&](int f) {
+        const int r = right_node(f);
+        return w.mass_flux[f] * 0.5 * (w.u_x[f] + w.u_x[r] + seam_shift(f)) + w.p_yx[f];
+    };
+    auto energy_flux = [&](int f) {
+        const int r = right_node(f);
+        const double d = seam_shift(f);
+        const double e_r = w.specific_energy[r] + d * w.u_x[r] + 0.5 * d * d;
+        return w.mass_flux[f] * 0.5 * (w.specific_energy[f] + e_r) +
+               w.p_yx[f] * 0.5 * (w.u_x[f] + w.u_x[r] + d) +
+               0.5 * (w.p_yy[f] + w.p_yy[r]) * w.u_y_face[f] + w.q[f];
+    };
+    const int seam = N - 1;
+    const double v = -seam_shift(seam);
+    const double fm_seam = momentum_flux(seam), fe_seam = energy_flux(seam);
+    const double fm_in0 = fm_seam + v * w.mass_flux[seam];
+    const double fe_in0 = fe_seam + v * fm_seam + 0.5 * v * v * w.mass_flux[seam];
+    for (int j = 0; j < N; ++j) {
+        const double mom_in = j == 0 ? fm_in0 : momentum_flux(j - 1);
+        const double en_in = j == 0 ? fe_in0 : energy_flux(j - 1);
+        const double mom_out = j == seam ? fm_seam : momentum_flux(j);
+        const double en_out = j == seam ? fe_seam : energy_flux(j);
+        rate[index_a(j)] = (mom_in - mom_out) / h;
+        rate[index_b(j)] = (en_in - en_out) / h - w.chi[j];
+    }
+    double chi_total = 0.0;
+    for (int j = 0; j < N; ++j)
+        chi_total += h * w.chi[j];
+    const std::size_t base = field_size();
+    rate[base + integral_wall_work] = fe_in0 - fe_seam;
+    rate[base + integral_wall_dissipation] = 0.0;
+    rate[base + integral_collisional_dissipation] = chi_total;
+    rate[base + integral_slip_heating] = 0.0;
+}
+
 FieldProfile HydroSystem::unpack(const double* state) const {
     std::string reason;
     if (!primitives(state, &reason))
         throw std::domain_error("hydro: cannot read the fields: " + reason);
     FieldProfile p;
-    for (int j = 0; j <= grid_.intervals; ++j)
+    for (int j = 0; j < grid_.nodes(); ++j)
         p.y.push_back(grid_.y(j));
     p.nu = ws_.nu;
     p.u_x = ws_.u_x;
@@ -273,8 +377,15 @@ DiagnosticProfile HydroSystem::diagnostics(const double* state) const {
     const auto& w = ws_;
     const int N = grid_.intervals;
     d.p_yy = w.p_yy;
-    d.p_xy.resize(N + 1);
-    d.q_y.resize(N + 1);
+    d.p_xy.resize(grid_.nodes());
+    d.q_y.resize(grid_.nodes());
+    if (grid_.periodic()) {
+        for (int j = 0; j < N; ++j) {
+            d.p_xy[j] = 0.5 * (w.p_yx[face_left(j)] + w.p_yx[j]);
+            d.q_y[j] = 0.5 * (w.q[face_left(j)] + w.q[j]);
+        }
+        return d;
+    }
     for (int j = 1; j < N; ++j) {
         d.p_xy[j] = 0.5 * (w.p_yx[j - 1] + w.p_yx[j]);
         d.q_y[j] = 0.5 * (w.q[j - 1] + w.q[j]);
@@ -290,7 +401,7 @@ DiagnosticProfile HydroSystem::diagnostics(const double* state) const {
 
 double HydroSystem::mass(const double* s) const {
     double m = 0.0;
-    for (int j = 0; j <= grid_.intervals; ++j)
+    for (int j = 0; j < grid_.nodes(); ++j)
         m += grid_.weight(j) * s[index_nu(j)];
     return m * grid_.spacing();
 }
@@ -300,7 +411,7 @@ EnergyContent HydroSystem::energy(const double* s) const {
     if (!primitives(s, &reason)) throw std::domain_error("hydro: energy: " + reason);
     EnergyContent c;
     const auto& w = ws_;
-    for (int j = 0; j <= grid_.intervals; ++j) {
+    for (int j = 0; j < grid_.nodes(); ++j) {
         const double vol = grid_.weight(j) * grid_.spacing();
         c.kinetic += vol * 0.5 * w.nu[j] * (w.u_x[j] * w.u_x[j] + w.u_y[j] * w.u_y[j]);
         c.internal += vol * 0.5 * w.nu[j] * w.theta[j];

@@ -35,14 +35,28 @@ namespace gs::hydro {
 enum class HydroModel { full, simplified };
 const char* to_string(HydroModel m);
 
+// The domain in y (docs/stability.md section 6 for the two periodic ones):
+//  * walls: the channel, walls at y = -+Delta/2 (nodes 0 and N), Johnson-Jackson conditions;
+//  * periodic: period Delta, N nodes y_j = -Delta/2 + j h (j < N), N faces, the last one the
+//    seam between node N-1 and node 0 (the homogeneous cooling state);
+//  * sheared_periodic: Lees-Edwards for fields of y only, u_x(y + Delta) = u_x(y) +
+//    shear_rate Delta (ModelParameters::shear_rate), everything else periodic (the uniform
+//    shear flow).
+// The periodic domains support the full model only (and RK4: the banded CVODE Jacobian does
+// not cover the seam).
+enum class HydroBoundary { walls, periodic, sheared_periodic };
+const char* to_string(HydroBoundary b);
+
 struct HydroGrid {
-    double channel_width = 180.0; // Delta (in sigma)
+    double channel_width = 180.0; // Delta (in sigma): the channel width, or the period
     int intervals = 180;          // N; h = Delta / N
+    HydroBoundary boundary = HydroBoundary::walls;
+    bool periodic() const { return boundary != HydroBoundary::walls; }
     double spacing() const { return channel_width / intervals; }
-    int nodes() const { return intervals + 1; }
+    int nodes() const { return periodic() ? intervals : intervals + 1; }
     double y(int j) const { return -0.5 * channel_width + j * spacing(); }
-    // Control-volume weight: 1/2 at the walls, 1 inside (trapezoidal rule).
-    double weight(int j) const { return (j == 0 || j == intervals) ? 0.5 : 1.0; }
+    // Control-volume weight: 1/2 at the walls, 1 inside (trapezoidal rule); 1 when periodic.
+    double weight(int j) const { return (!periodic() && (j == 0 || j == intervals)) ? 0.5 : 1.0; }
 };
 
 using kinetic::JohnsonJacksonWall;
@@ -54,6 +68,8 @@ struct ModelParameters {
     kinetic::Closures closures;              // g(nu) and the form of chi
     JohnsonJacksonWall wall{paper::roughness, paper::hardness};
     double wall_velocity = 1.0; // top wall moves at +wall_velocity, bottom at -wall_velocity
+    // sheared_periodic only: the images above move at +shear_rate Delta (u_x = shear_rate y).
+    double shear_rate = 0.0;
     // Simplified model only: keep the lambda (grad nu) heat flux and the div-u part of chi,
     // which the paper's reduction drops ("no coupling of gradients to 1 - e^2 terms").
     bool simplified_keeps_inelastic_gradients = false;
@@ -93,7 +109,11 @@ class HydroSystem {
     const HydroGrid& grid() const { return grid_; }
     const ModelParameters& parameters() const { return params_; }
 
-    std::size_t field_size() const { return 4 * static_cast<std::size_t>(grid_.intervals) + 3; }
+    // 3 fields on each node and u_y on each face: 4 N + 3 with walls, 4 N when periodic.
+    std::size_t field_size() const {
+        return 3 * static_cast<std::size_t>(grid_.nodes()) +
+               static_cast<std::size_t>(grid_.intervals);
+    }
     std::size_t state_size() const { return field_size() + running_integral_count; }
     // Half-bandwidths (upper = lower) of the Jacobian of the field part.
     int bandwidth() const { return 8; }
@@ -132,6 +152,13 @@ class HydroSystem {
     };
     bool primitives(const double* state, std::string* reason) const;
     void evaluate_fluxes() const;
+    void periodic_rhs(double* rate) const;
+    // Periodic domains: the node right of face f, the face left/right of node j, and the
+    // x-velocity jump seen across face f (shear_rate Delta at the seam of a sheared domain).
+    int right_node(int f) const;
+    int face_left(int j) const;
+    int face_right(int j) const;
+    double seam_shift(int f) const;
 
     HydroModel model_;
     HydroGrid grid_;

@@ -214,6 +214,9 @@ std::unique_ptr<TimeIntegrator> make_integrator(const HydroSystem& system,
         throw std::invalid_argument("make_integrator: state size does not match the system");
     if (settings.kind == IntegratorKind::rk4)
         return std::make_unique<Rk4>(system, settings.time_step, t0, std::move(y0));
+    if (system.grid().periodic())
+        throw std::invalid_argument("cvode: its banded Jacobian does not cover the seam of a "
+                                    "periodic domain; use rk4");
     return std::make_unique<Cvode>(system, settings, t0, std::move(y0));
 }
 

@@ -87,4 +87,10 @@ double uniform_dissipation_coefficient(double nu, double e, const Closures& cl) 
     return 4.0 * collisional_dissipation_coefficient(nu, e, cl);
 }
 
+double uniform_dissipation_coefficient_derivative(double nu, double e, const Closures& cl) {
+    cl.g.check_domain(nu, e, "uniform_dissipation_coefficient_derivative");
+    const double ds = 2.0 * nu * cl.g.value(nu, e) + nu * nu * cl.g.derivative(nu, e);
+    return 4.0 * cl.chi.prefactor() * (1.0 - e * e) * ds;
+}
+
 } // namespace gs::kinetic

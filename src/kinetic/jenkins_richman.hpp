@@ -33,5 +33,8 @@ double collisional_dissipation(double nu, double theta, double div_u, double e, 
 // chi* / theta^(3/2) without compression: 4 c (1 - e^2) nu^2 g.  Jenkins-Richman:
 // 2 (1 - e) xi; printed: (1 - e) xi.
 double uniform_dissipation_coefficient(double nu, double e, const Closures& c);
+// d/dnu of uniform_dissipation_coefficient, analytic: 4 c (1 - e^2) (2 nu g + nu^2 g')
+// (the perturbed dissipation of the linear stability analysis, docs/stability.md).
+double uniform_dissipation_coefficient_derivative(double nu, double e, const Closures& c);
 
 } // namespace gs::kinetic
