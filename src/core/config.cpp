@@ -244,7 +244,8 @@ void Config::check_all_used_in(const std::vector<std::string>& sections) const {
     static const char* known[] = {"system",  "particle",  "contact",    "wall",
                                   "init",    "run",       "output",     "neighbor",
                                   "kinetic", "steady",    "hydro",      "fields",
-                                  "collide", "reproduce", "checkpoint", "johnson_jackson"};
+                                  "collide", "reproduce", "checkpoint", "johnson_jackson",
+                                  "stability"};
     for (const auto& k : leaves) {
         auto top = k.substr(0, k.find('.'));
         bool ok = false;

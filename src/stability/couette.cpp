@@ -1,5 +1,6 @@
 #include "stability/couette.hpp"
 
+#include "hydro/hydro_solver.hpp"
 #include "hydro/initial_profile.hpp"
 #include "stability/linearised_hydro.hpp"
 #include "steady/wall_conditions.hpp"
@@ -30,24 +31,52 @@ CouetteBase couette_base_state(const CouetteSettings& s) {
     b.physics.wall = s.wall;
     b.physics.wall_velocity = s.wall_velocity;
 
-    // Start: the steady theory closed by the same Johnson-Jackson conditions (docs/steady.md).
+    // Start: the steady theory closed by the same Johnson-Jackson conditions (docs/steady.md);
+    // where it has no (monotone) solution, the 1D hydro integrated in time until steady.
     steady::SteadyParameters sp;
     sp.mean_fraction = s.mean_fraction;
     sp.channel_width = s.channel_width;
     sp.restitution = s.restitution;
     sp.closures = s.closures;
     sp.grid_points = 4 * b.grid.intervals + 1;
-    const auto jj = steady::solve_steady_johnson_jackson(sp, s.wall);
-    b.theory_p = jj.profile.summary.pressure;
-    b.theory_tau = jj.profile.summary.shear_stress;
-    // The theory's u_x is for wall speed 1 (U/2); the hydro's walls move at wall_velocity.
-    std::vector<double> ux = jj.profile.u_x;
-    for (double& u : ux)
-        u *= s.wall_velocity;
-    const auto init = hydro::interpolate_profile(b.grid, jj.profile.y, jj.profile.nu, ux, {},
-                                                 jj.profile.theta, s.spacing);
     HydroSystem sys(hydro::HydroModel::full, b.grid, b.physics);
-    std::vector<double> x = sys.pack(init);
+    std::vector<double> x;
+    try {
+        const auto jj = steady::solve_steady_johnson_jackson(sp, s.wall);
+        b.theory_p = jj.profile.summary.pressure;
+        b.theory_tau = jj.profile.summary.shear_stress;
+        // The theory's u_x is for wall speed 1 (U/2); the hydro's walls move at wall_velocity.
+        std::vector<double> ux = jj.profile.u_x;
+        for (double& u : ux)
+            u *= s.wall_velocity;
+        const auto init = hydro::interpolate_profile(b.grid, jj.profile.y, jj.profile.nu, ux, {},
+                                                     jj.profile.theta, s.spacing);
+        x = sys.pack(init);
+        b.start = "steady theory";
+    } catch (const std::runtime_error& err) {
+        b.theory_message = err.what();
+        b.start = "time integration";
+        hydro::HydroParameters hp;
+        hp.grid = b.grid;
+        hp.physics = b.physics;
+        hp.integrator.kind = hydro::IntegratorKind::cvode;
+        hp.start_time = 0;
+        hp.output_times = {2e6};
+        hp.report_interval = 1e4;
+        hp.steady_tolerance = 1e-14;
+        hp.stop_when_steady = true;
+        const auto run =
+            hydro::run_hydro(hp, hydro::analytic_initial_profile(b.grid, s.mean_fraction, 0.01, 1.0,
+                                                                 s.wall_velocity));
+        b.integration_time = run.summary.end_time;
+        if (run.summary.status != hydro::RunStatus::steady)
+            throw std::runtime_error(fmt::format(
+                "couette base: no steady state: the steady theory has none ({}) and the 1D "
+                "hydro is not steady at t = {:.3g} (status {}, d/dt RMS {:.3g})",
+                b.theory_message, run.summary.end_time, hydro::to_string(run.summary.status),
+                run.summary.residual_norm));
+        x = run.final_state;
+    }
     const double target_mass = s.mean_fraction * s.channel_width;
 
     // Newton on the fields (u_y = 0 by symmetry stays 0), one continuity row replaced by the
@@ -145,30 +174,40 @@ CouetteMode describe_mode(const hydro::HydroGrid& g, std::complex<double> s,
 CouetteSpectrum couette_spectrum(const CouetteBase& base, double kx, int keep) {
     HydroSystem sys(hydro::HydroModel::full, base.grid, base.physics);
     LinearisedHydro lin(sys, base.state);
-    Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(lin.operator_at(kx), true);
-    if (es.info() != Eigen::Success)
-        throw std::runtime_error("couette spectrum: eigen solver failed");
-    std::vector<Eigen::Index> order(static_cast<std::size_t>(es.eigenvalues().size()));
+    Eigen::VectorXcd values;
+    Eigen::MatrixXcd vectors;
+    if (kx == 0.0) { // real: the faster real Schur decomposition
+        Eigen::EigenSolver<Eigen::MatrixXd> es(lin.jacobian(), true);
+        if (es.info() != Eigen::Success)
+            throw std::runtime_error("couette spectrum: eigen solver failed");
+        values = es.eigenvalues();
+        vectors = es.eigenvectors();
+    } else {
+        Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(lin.operator_at(kx), true);
+        if (es.info() != Eigen::Success)
+            throw std::runtime_error("couette spectrum: eigen solver failed");
+        values = es.eigenvalues();
+        vectors = es.eigenvectors();
+    }
+    std::vector<Eigen::Index> order(static_cast<std::size_t>(values.size()));
     for (std::size_t i = 0; i < order.size(); ++i)
         order[i] = static_cast<Eigen::Index>(i);
-    std::sort(order.begin(), order.end(), [&](auto a, auto b) {
-        return es.eigenvalues()(a).real() > es.eigenvalues()(b).real();
-    });
+    std::sort(order.begin(), order.end(),
+              [&](auto a, auto b) { return values(a).real() > values(b).real(); });
     CouetteSpectrum sp;
     sp.kx = kx;
     if (kx == 0.0) {
         // the mass mode: the eigenvalue nearest zero (total mass is conserved exactly)
         auto it = std::min_element(order.begin(), order.end(), [&](auto a, auto b) {
-            return std::abs(es.eigenvalues()(a)) < std::abs(es.eigenvalues()(b));
+            return std::abs(values(a)) < std::abs(values(b));
         });
-        sp.mass_mode = std::abs(es.eigenvalues()(*it));
+        sp.mass_mode = std::abs(values(*it));
         order.erase(it);
     }
     for (auto i : order)
-        sp.eigenvalues.push_back(es.eigenvalues()(i));
+        sp.eigenvalues.push_back(values(i));
     for (int m = 0; m < keep && m < static_cast<int>(order.size()); ++m)
-        sp.leading.push_back(
-            describe_mode(base.grid, es.eigenvalues()(order[m]), es.eigenvectors().col(order[m])));
+        sp.leading.push_back(describe_mode(base.grid, values(order[m]), vectors.col(order[m])));
     return sp;
 }
 

@@ -11,6 +11,7 @@
 #include "kinetic/wall_conditions.hpp"
 
 #include <complex>
+#include <string>
 
 #include <Eigen/Core>
 #include <vector>
@@ -36,8 +37,14 @@ struct CouetteBase {
     double residual = 0;              // RMS of d(fields)/dt at the base
     int newton_iterations = 0;
     double theory_p = 0, theory_tau = 0; // the steady theory's start (Johnson-Jackson mode)
+    // Where Newton started: "steady theory" (the Johnson-Jackson solution of src/steady), or
+    // "time integration" (when the theory has no monotone solution: the 1D hydro, CVODE, from
+    // the uniform linear-shear start until steady), with the theory's message.
+    std::string start, theory_message;
+    double integration_time = 0;
 };
-// Throws std::runtime_error when the theory has no solution or Newton does not converge.
+// Throws std::runtime_error when neither start leads to a steady state (Newton fails, or the
+// time integration does not become steady by t = 2e6).
 CouetteBase couette_base_state(const CouetteSettings& s);
 
 struct CouetteMode {

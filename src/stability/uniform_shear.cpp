@@ -127,18 +127,22 @@ ShearingWaveAmplification shearing_wave_amplification(double nu, double e,
     ShearingWaveAmplification a;
     a.kx = kx;
     a.strain = strain;
-    a.max_gain = a.max_density_gain = 1.0;
-    Eigen::Matrix4cd phi = Eigen::Matrix4cd::Identity();
     // RK4 is stable for dt |lambda| < 2.8: bound |lambda| by the row-sum norm at the window's
     // ends (the largest |k_y|) and keep dt ||M|| <= 0.5.
-    const double norm =
-        std::max(uniform_shear_matrix(nu, e, cl, kx, ky0).cwiseAbs().rowwise().sum().maxCoeff(),
-                 uniform_shear_matrix(nu, e, cl, kx, ky0 - kx * strain)
-                     .cwiseAbs()
-                     .rowwise()
-                     .sum()
-                     .maxCoeff());
+    const double norm = std::max(
+        uniform_shear_matrix(nu, e, cl, kx, ky0).cwiseAbs().rowwise().sum().maxCoeff(),
+        uniform_shear_matrix(nu, e, cl, kx, ky0 - kx * strain)
+            .cwiseAbs()
+            .rowwise()
+            .sum()
+            .maxCoeff());
     steps = std::max(steps, static_cast<int>(std::ceil(strain * norm / 0.5)));
+    const int marks = 200;
+    steps = marks * ((steps + marks - 1) / marks);
+    // The propagator of each of the 200 segments (no inversion: a decayed propagator is nearly
+    // singular), products of consecutive ones for every pair of marks.
+    std::vector<Eigen::Matrix4cd> seg;
+    Eigen::Matrix4cd phi = Eigen::Matrix4cd::Identity();
     const double dt = strain / steps;
     for (int n = 0; n < steps; ++n) {
         const double t = n * dt;
@@ -147,13 +151,27 @@ ShearingWaveAmplification shearing_wave_amplification(double nu, double e,
         const Eigen::Matrix4cd k3 = rate(t + 0.5 * dt, phi + 0.5 * dt * k2);
         const Eigen::Matrix4cd k4 = rate(t + dt, phi + dt * k3);
         phi += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-        const Eigen::Matrix4cd scaled = d.asDiagonal() * phi * d.cwiseInverse().asDiagonal();
-        const double gain = Eigen::JacobiSVD<Eigen::Matrix4cd>(scaled).singularValues()(0);
-        const double dgain = std::abs(phi(0, 0));
-        if (gain > a.max_gain) a.max_gain = gain, a.strain_at_max_gain = t + dt;
-        if (dgain > a.max_density_gain)
-            a.max_density_gain = dgain, a.strain_at_max_density_gain = t + dt;
-        a.final_gain = gain;
+        if ((n + 1) % (steps / marks) == 0) {
+            seg.push_back(phi);
+            phi = Eigen::Matrix4cd::Identity();
+        }
+    }
+    auto scaled = [&](const Eigen::Matrix4cd& m) -> Eigen::Matrix4cd {
+        return d.asDiagonal() * m * d.cwiseInverse().asDiagonal();
+    };
+    a.max_gain = a.max_density_gain = 1.0;
+    for (int i = 0; i < marks; ++i) {
+        Eigen::Matrix4cd p = Eigen::Matrix4cd::Identity();
+        for (int j = i + 1; j <= marks; ++j) {
+            p = seg[static_cast<std::size_t>(j - 1)] * p;
+            const double gain = Eigen::JacobiSVD<Eigen::Matrix4cd>(scaled(p)).singularValues()(0);
+            const double dgain = std::abs(p(0, 0));
+            const double s1 = strain * i / marks, s2 = strain * j / marks;
+            if (gain > a.max_gain) a.max_gain = gain, a.strain_from = s1, a.strain_to = s2;
+            if (dgain > a.max_density_gain)
+                a.max_density_gain = dgain, a.density_strain_from = s1, a.density_strain_to = s2;
+            if (i == 0 && j == marks) a.final_gain = gain;
+        }
     }
     return a;
 }

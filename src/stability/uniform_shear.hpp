@@ -41,14 +41,15 @@ double layering_critical_wavenumber_numerical(double nu, double e, const kinetic
 
 // A shearing wave k_x != 0 integrated over the strain window gamma t in [0, strain], started
 // at k_y0 = (strain/2) k_x, so that it turns from leading to trailing through k_y = 0 at the
-// middle (RK4, `steps` steps).  Amplifications in the scaled norm
-// D = diag(1/nu, theta_0^(-1/2), theta_0^(-1/2), 1/theta_0): the largest singular value of
-// D Phi(t) D^-1 over the window, and the largest |Phi_nunu(t)| (density to density).
+// middle (RK4, at least `steps` steps).  Amplifications in the scaled norm
+// D = diag(1/nu, theta_0^(-1/2), theta_0^(-1/2), 1/theta_0): the largest singular value of the
+// propagator D Phi(t2, t1) D^-1 between any two of 201 equally spaced times t1 < t2 of the
+// window, and the largest |Phi_nunu(t2, t1)| (density to density).
 struct ShearingWaveAmplification {
     double kx = 0, strain = 0;
-    double max_gain = 0, strain_at_max_gain = 0;
-    double max_density_gain = 0, strain_at_max_density_gain = 0;
-    double final_gain = 0; // at the end of the window
+    double max_gain = 0, strain_from = 0, strain_to = 0; // the best pair t1 -> t2
+    double max_density_gain = 0, density_strain_from = 0, density_strain_to = 0;
+    double final_gain = 0; // Phi(strain, 0)
 };
 ShearingWaveAmplification shearing_wave_amplification(double nu, double e,
                                                       const kinetic::Closures& cl, double kx,

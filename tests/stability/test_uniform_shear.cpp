@@ -73,18 +73,21 @@ TEST(UsfModes, LongWaveLimitIsTheHomogeneousEnergyBalance) {
         EXPECT_NEAR(std::abs(s[i]), 0.0, 1e-4);
 }
 
-// The shearing wave: RK4 converged (halving the step changes the gain by < 1e-6), and a wave of
-// very long wavelength grows algebraically, as delta u_x = -gamma t delta u_y (the uniform
-// y-velocity turned by the shear): the gain over a strain window S approaches ~S/2 / ... > 1.
+// The shearing wave: RK4 converged (halving the step changes the gain by < 1e-6), and the
+// transient (algebraic) amplification grows with the wavelength: the y-velocity of a long wave
+// is turned into x-velocity, delta u_x = -gamma t delta u_y, for as long as k_y(t) stays small.
 TEST(UsfModes, ShearingWaveAmplificationConvergesAndGrowsWithTheWavelength) {
     kinetic::Closures cl;
     const double nu = 0.121, e = 0.798;
-    const auto a = shearing_wave_amplification(nu, e, cl, 2 * std::numbers::pi / 180, 10.0, 2000);
-    const auto b = shearing_wave_amplification(nu, e, cl, 2 * std::numbers::pi / 180, 10.0, 4000);
+    const auto a = shearing_wave_amplification(nu, e, cl, 2 * std::numbers::pi / 180, 20.0, 4000);
+    const auto b = shearing_wave_amplification(nu, e, cl, 2 * std::numbers::pi / 180, 20.0, 8000);
     EXPECT_NEAR(a.max_gain, b.max_gain, 1e-6 * b.max_gain);
-    const auto s = shearing_wave_amplification(nu, e, cl, 2 * std::numbers::pi / 20, 10.0);
-    const auto l = shearing_wave_amplification(nu, e, cl, 2 * std::numbers::pi / 1000, 10.0);
-    EXPECT_LT(s.max_gain, 1.01);
+    const auto s = shearing_wave_amplification(nu, e, cl, 2 * std::numbers::pi / 20, 20.0);
+    const auto l = shearing_wave_amplification(nu, e, cl, 2 * std::numbers::pi / 3000, 20.0);
+    EXPECT_LT(s.max_gain, b.max_gain);
+    EXPECT_LT(b.max_gain, l.max_gain);
     EXPECT_GT(l.max_gain, 5.0);
-    EXPECT_GT(l.max_gain, b.max_gain);
+    // every wave decays in the end: over a long enough window the end-to-end gain is < 1
+    const auto far = shearing_wave_amplification(nu, e, cl, 2 * std::numbers::pi / 180, 100.0);
+    EXPECT_LT(far.final_gain, 1e-3);
 }
