@@ -635,6 +635,74 @@ def fig_beta(S, out, quick):
             "(circles: impact speed U, crosses: U/100).")
 
 
+def fig_stability(S, out, quick, A):
+    """Fig. 13 (ours, issue 17): the linear stability of the paper's case (granshear stability)."""
+    name = rs.STABILITY
+    s = S.summary(name)
+    hcs, usf = S.csv(name, "hcs_modes.csv"), S.csv(name, "usf_layering_modes.csv")
+    spec, lc = S.csv(name, "couette_spectrum.csv"), S.csv(name, "lc_vs_e.csv")
+    if s is None or hcs is None or usf is None:
+        raise RuntimeError("no stability output")
+    fig, ax = plt.subplots(1, 4, figsize=(18, 3.9))
+    width = s["channel_width"]
+    ax[0].semilogx(hcs["k"], hcs["shear"], label="shear (vortex)")
+    ax[0].semilogx(hcs["k"], hcs["long1_re"], label="heat (clustering)")
+    ax[0].axhline(0, color="k", lw=0.6)
+    ax[0].axvline(2 * np.pi / width, color="r", lw=0.6, label="2π/Δ")
+    ax[0].set_ylim(-0.08, 1.3 * np.nanmax(hcs["shear"]))
+    ax[0].set_xlabel("k σ")
+    ax[0].set_ylabel("growth rate per unit τ")
+    ax[0].set_title("(a) cooling state", fontsize=9)
+    ax[0].legend(fontsize=7)
+    ax[1].semilogx(usf["k"], usf["s1_re"], label="largest Re s, k_x = 0")
+    ax[1].axhline(0, color="k", lw=0.6)
+    ax[1].axvline(2 * np.pi / width, color="r", lw=0.6)
+    ax[1].set_ylim(-0.03, max(0.005, 1.3 * np.nanmax(usf["s1_re"])))
+    ax[1].set_xlabel("k σ")
+    ax[1].set_ylabel("growth rate / shear rate")
+    ax[1].set_title("(b) uniform shear flow, layering modes", fontsize=9)
+    if spec is not None:
+        for kx in np.unique(spec["kx"]):
+            m = spec["kx"] == kx
+            lab = "k_x = 0" if kx == 0 else "L_x = %.0f" % (2 * np.pi / kx)
+            ax[2].plot(spec["im"][m], spec["re"][m], "o", ms=3, label=lab)
+        ax[2].axhline(0, color="k", lw=0.6)
+        ax[2].set_xlabel("Im s")
+        ax[2].set_ylabel("Re s (2σ/U)⁻¹")
+        ax[2].set_title("(c) plane Couette: leading eigenvalues", fontsize=9)
+        ax[2].legend(fontsize=7)
+    if lc is not None:
+        m0 = lc["chi_printed"] == 0
+        for i, nu in enumerate(np.unique(lc["nu"][m0])):
+            m = m0 & (lc["nu"] == nu)
+            ax[3].semilogy(lc["e"][m], lc["L_hcs_shear"][m], color=f"C{i}", label=f"ν = {nu:g}")
+            ax[3].semilogy(lc["e"][m], lc["L_hcs_heat"][m], color=f"C{i}", ls="--")
+            lu = np.where(lc["L_usf_layering"][m] > 0, lc["L_usf_layering"][m], np.nan)
+            ax[3].semilogy(lc["e"][m], lu, color=f"C{i}", ls=":", lw=2)
+        ax[3].axhline(width, color="k", lw=0.8)
+        ax[3].set_ylim(5, 5e3)
+        ax[3].set_xlabel("e")
+        ax[3].set_ylabel("L_c / σ")
+        ax[3].set_title("(d) L_c: HCS shear (—), heat (--), USF layering (··)", fontsize=9)
+        ax[3].legend(fontsize=6)
+    fig.tight_layout()
+    fig.savefig(out, dpi=DPI)
+    plt.close(fig)
+    h, u, c = s.get("hcs", {}), s.get("usf", {}), s.get("couette", {})
+    usf_text = (f"unstable to layering beyond L = {fmt(u.get('L_layering'))}" if u.get("layering_unstable")
+                else "stable to layering (k_x = 0) at every size")
+    couette_text = ("unstable" if c.get("unstable") else "stable at every k_x computed") if "modes" in c \
+        else "not computed"
+    A["stability"] = {"L_hcs_shear": h.get("L_shear"), "L_hcs_heat": h.get("L_heat"),
+                      "usf_layering_unstable": u.get("layering_unstable"), "L_usf": u.get("L_layering"),
+                      "couette_unstable": c.get("unstable")}
+    return (f"Fig. 13 (ours): linear stability of the paper's case, nu = {s['nu']:g}, e = {s['e']:g}, "
+            f"Delta = {width:g}, {s['dissipation']} chi (docs/stability.md). (a) the cooling state in tau "
+            f"(d tau = theta^(1/2) dt / sigma): L_c = {fmt(h.get('L_shear'))} (vortices) and {fmt(h.get('L_heat'))} "
+            f"(clusters), both below Delta; (b) the uniform shear flow is {usf_text}; (c) the plane Couette state "
+            f"with the Johnson-Jackson walls is {couette_text}; (d) critical sizes against e for several nu.")
+
+
 # ----------------------------------------------------------------------------- report
 def table_rows(A):
     rows = []
@@ -1115,6 +1183,7 @@ def main(root):
         ("fig10b_steady_ebar085.png", lambda o: fig_steady(S, o, quick, A, "ebar085")),
         ("fig11_beta.png", lambda o: fig_beta(S, o, quick)),
         ("fig12_radial_distribution.png", lambda o: fig_g_sensitivity(S, o, quick, A)),
+        ("fig13_stability.png", lambda o: fig_stability(S, o, quick, A)),
     ]
     figures, failures = [], []
     for fname, fn in plan:

@@ -18,6 +18,7 @@ RADIAL = list(_D["radial_distribution"])
 G_SENSITIVITY = dict(_D["g_sensitivity"])
 DEFAULT_CHI = DISSIPATION[0]
 DEFAULT_G = RADIAL[0]
+STABILITY = _D["stability"]["name"]  # the linear stability of the paper's case (issue 17)
 
 
 def _fill(template, **kv):

@@ -230,6 +230,10 @@ Pipeline build_pipeline(const ReproduceOptions& o, const fs::path& stage_root) {
                     configs / r.config, g_set);
         add_hydro(L.g_hydro_model, chi_default, g, {20, 60, 380}); // the paper's times only
     }
+    // The linear stability of the paper's case (issue 17, docs/stability.md); its figure is in
+    // the report (fig13).
+    add(L.stability.name, "stability", L.stability.description, configs / L.stability.config,
+        o.quick ? Args{"--quick", "--no-plot"} : Args{"--no-plot"});
     P.settings["dissipation_default"] = chi_default.name;
     P.settings["radial_distribution_default"] = g_default.name;
     return P;

@@ -34,6 +34,7 @@ struct StageList {
     std::string hydro_run;
     std::vector<Variant> dissipation, radial_distribution;
     std::string g_steady_run, g_steady_variant, g_hydro_model;
+    CollideStage stability; // the linear stability of the paper's case (issue 17; no args)
 
     static std::string fill(std::string t,
                             const std::vector<std::pair<std::string, std::string>>& kv) {
@@ -84,6 +85,8 @@ inline StageList load_stage_list(const std::filesystem::path& file) {
         s.g_steady_run = g.at("steady_run");
         s.g_steady_variant = g.at("steady_variant");
         s.g_hydro_model = g.at("hydro_model");
+        const auto& st = j.at("stability");
+        s.stability = {st.at("name"), st.at("config"), st.at("description"), {}};
     } catch (const nlohmann::json::exception& e) {
         throw std::runtime_error(file.string() + ": " + e.what());
     }

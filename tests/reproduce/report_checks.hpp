@@ -66,7 +66,8 @@ inline const std::vector<std::string>& required_figures() {
                                                "fig09_steady_frictionless.png",
                                                "fig10_steady_tangential.png",
                                                "fig11_beta.png",
-                                               "fig12_radial_distribution.png"};
+                                               "fig12_radial_distribution.png",
+                                               "fig13_stability.png"};
     return f;
 }
 
@@ -154,6 +155,7 @@ inline void check_report(const fs::path& dir) {
         expected.insert(L.steady(L.g_steady_run, L.g_steady_variant, "", g.suffix));
         expected.insert(L.hydro(L.g_hydro_model, "", g.suffix));
     }
+    expected.insert(L.stability.name);
     for (const auto& name : expected) {
         ASSERT_TRUE(manifest["stages"].contains(name)) << "stage missing: " << name;
         const auto& st = manifest["stages"][name];
