@@ -90,6 +90,10 @@ def s0_hard_disks(nu):
 def bounds(nu, n_particles, cells, samples):
     q = ALPHA / samples
     s0 = s0_hard_disks(nu)
+    if cells < 2:  # one 10-sigma cell: box.csv's cell variance and flow share vanish identically
+        return {"S0": s0, "cells": cells, "samples": samples, "alpha": ALPHA,
+                "density_variance_ratio": None, "structure_factor": s0 * math.log(1 / q),
+                "flow_energy_fraction": None, "transverse_velocity": 0.5 * math.log(1 / q)}
     return {"S0": s0, "cells": cells, "samples": samples, "alpha": ALPHA,
             "density_variance_ratio": s0 * chi2_quantile_upper(q, cells - 1) / cells,
             "structure_factor": s0 * math.log(1 / q),
@@ -107,8 +111,14 @@ def e_bar(k_n=1.2e4, eta_n=6.0):
 
 
 HCS = {"nu": 0.1, "e": e_bar(), "config": "configs/hcs.toml", "t_end": 5000.0, "snap": 50.0}
-USF = {"nu": 0.5, "e": e_bar() - 0.2 + 2 * 0.04 * (1 + e_bar()), "config": "configs/usf.toml",
-       "rate": 1.0, "t_end": 4000.0, "snap": 100.0}
+# USF: layering needs nu > nu_* ~ 0.31 (docs/stability.md section 3).  Frictionless disks with
+# e_bar = 0.7 (the DEM's restitution is then exactly the theory's e): L_c = 26.8 and the fastest
+# layering mode grows at 0.0014 gamma, so that the 3 L_c box (~700 disks) shows it by
+# gamma t ~ 1500 (a few CPU minutes).  The paper's contact law (e_bar = 0.885, friction: e = 0.836)
+# gives L_c = 45.8 and 0.0006 gamma: a 3 L_c box would need ~2 CPU hours here.
+USF = {"nu": 0.5, "e": 0.7, "config": "configs/usf.toml", "rate": 1.0, "t_end": 1500.0, "snap": 50.0,
+       "contact": ["--set", "contact.tangential=false", "--set", "contact.eta_n=%r" % (
+           math.log(1 / 0.7) / math.pi * math.sqrt(2 * 1.2e4 / (1 + (math.log(1 / 0.7) / math.pi) ** 2)))]}
 
 
 def predict(out, name, nu, e, ks):
@@ -141,7 +151,9 @@ def run_all(out, seeds=(1, 2, 3, 4), usf_seeds=(1,)):
     p = predict(out, "usf", USF["nu"], USF["e"], [0.01])
     l_c = p["usf"]["L_layering"]
     for tag, ly in (("half", 0.5 * l_c), ("three", 3 * l_c)):
-        lx = l_c  # the same L_x: only L_y differs (the k_x = 0 modes)
+        # the same L_x = L_c/2 in both boxes: only L_y differs (the k_x = 0 modes); the short L_x
+        # keeps the 3 L_c box to ~2000 disks (a few CPU minutes) and its k_x != 0 waves decay
+        lx = 0.5 * l_c
         n = round(USF["nu"] * lx * ly / (math.pi / 4))
         snaps = "[" + ",".join("%g" % t for t in np.arange(0, USF["t_end"] + 1, USF["snap"])) + "]"
         for s in usf_seeds:
@@ -152,12 +164,12 @@ def run_all(out, seeds=(1, 2, 3, 4), usf_seeds=(1,)):
                           "--set", "output.energy_interval=1", "--set", f"output.snapshot_times={snaps}",
                           "--set", f"fields.times=[{USF['t_end']:g}]", "--set", "fields.steady_start=100",
                           "--set", "init.max_attempts=10000000", "--set", "run.free_flight=sweep",
-                          "--set", "run.checkpoint_interval=0"]))
+                          "--set", "run.checkpoint_interval=0"] + USF["contact"]))
     for name, cfg, args in runs:
         d = out / name
         if (d / "summary.json").exists():
             continue
-        subprocess.run(["nice", "-n", "10", granshear(), "dem", cfg, "--out", str(d), "--force", "-q"] + args,
+        subprocess.run(["nice", "-n", os.environ.get("STABILITY_NICE", "10"), granshear(), "dem", cfg, "--out", str(d), "--force", "-q"] + args,
                        check=True, cwd=ROOT)
 
 
@@ -185,6 +197,9 @@ def measures_against_bounds(d, nu):
     for key, bkey in (("density_variance_ratio", "density_variance_ratio"), ("S_layer", "structure_factor"),
                       ("S_x", "structure_factor"), ("flow_energy_fraction", "flow_energy_fraction")):
         v = b[key][1:]  # t = 0 is the random placement
+        if bd[bkey] is None:
+            res[key] = {"max": float(v.max()), "bound": None, "note": "one 10-sigma cell: not a measure"}
+            continue
         over = np.nonzero(v > bd[bkey])[0]
         res[key] = {"max": float(v.max()), "mean": float(v.mean()), "bound": bd[bkey],
                     "max_over_bound": float(v.max() / bd[bkey]),
@@ -279,7 +294,7 @@ def analyse(out):
         res["layers_max"] = [float(v) for v in layers[1:, 1:].max(axis=0)]
         res["series"] = {"t": layers[:, 0].tolist(), "S_m": layers[:, 1:].tolist()}
         res["layer_growth_per_rate"] = [None if (sl := fit_slope(layers[:, 0] * USF["rate"], layers[:, 1 + i],
-                                                                 300, 2500)) is None else 0.5 * sl
+                                                                 200, USF["t_end"])) is None else 0.5 * sl
                                         for i in range(layers.shape[1] - 1)]
         res["theta_mean"] = float(np.mean(b["theta"][b["t"] > 100]))
         report["usf"].setdefault(tag, []).append(res)

@@ -63,7 +63,8 @@ TEST(StabilityCli, QuickRunWritesTheLibrarysNumbers) {
     const auto dir = gs::test::fresh_temp_dir("stability_quick");
     const auto r = run_cli("stability " + gs::test::paper_config() +
                            " --quick --no-plot -q --set stability.couette=false --nu 0.2 --e 0.9"
-                           " --out " + (dir / "a").string());
+                           " --out " +
+                           (dir / "a").string());
     ASSERT_EQ(r.code, 0) << r.output;
     std::ifstream in(dir / "a" / "summary.json");
     const auto j = nlohmann::json::parse(in);

@@ -21,7 +21,10 @@ TEST(StabilityValidate, CouetteEigenvaluesConvergeAtSecondOrder) {
         for (double h : {4.0, 2.0, 1.0}) {
             CouetteSettings c;
             c.spacing = h;
-            s[i++] = couette_spectrum(couette_base_state(c), kx, 1).eigenvalues.front();
+            // k_x != 0 eigenvalues come in conjugate pairs (the base is real): take the member
+            // with Im s >= 0, so that the grids are compared on the same eigenvalue
+            const auto v = couette_spectrum(couette_base_state(c), kx, 1).eigenvalues.front();
+            s[i++] = {v.real(), std::abs(v.imag())};
         }
         const double ratio = std::abs(s[1] - s[0]) / std::abs(s[2] - s[1]);
         EXPECT_NEAR(ratio, 4.0, 0.8) << "kx " << kx;
