@@ -52,7 +52,15 @@ TEST(Reproduce, QuickRunWritesACompleteReportAndARerunReusesEveryStage) {
     EXPECT_NE(r2.output.find("reuse dem_rot"), std::string::npos) << r2.output;
     // (No wall-time bound: speed is the benchmarks' business, and this machine is shared; that
     // no stage ran again is what the manifest's cached flags above assert.)
-    EXPECT_EQ(r2.output.find("reproduce: start "), std::string::npos) << r2.output;
+    // A stage that did not succeed the first time (the printed-chi steady stages at the measured
+    // stresses may have no solution, by design) is tried again; no successful one starts again.
+    for (std::size_t at = r2.output.find("reproduce: start "); at != std::string::npos;
+         at = r2.output.find("reproduce: start ", at + 1)) {
+        const std::size_t b = at + std::string("reproduce: start ").size();
+        const std::string name = r2.output.substr(b, r2.output.find(' ', b) - b);
+        ASSERT_TRUE(m["stages"].contains(name)) << name << "\n" << r2.output;
+        EXPECT_NE(m["stages"][name]["status"], "ok") << name << " ran again\n" << r2.output;
+    }
     check_report(dir);
     std::printf("rerun: %.1f s\n", second);
 
