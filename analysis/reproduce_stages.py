@@ -19,6 +19,7 @@ G_SENSITIVITY = dict(_D["g_sensitivity"])
 MOVIE = dict(_D.get("movie", {}))  # {"stage", "run", ...}: the movie of one DEM run (issue 19)
 DEFAULT_CHI = DISSIPATION[0]
 DEFAULT_G = RADIAL[0]
+STABILITY = _D["stability"]["name"]  # the linear stability of the paper's case (issue 17)
 
 
 def _fill(template, **kv):

@@ -38,6 +38,7 @@ struct StageList {
     // that DEM stage writes for it (full and --quick).  Empty stage: no movie.
     std::string movie_stage, movie_run, movie_description;
     double movie_snapshot_interval = 20, movie_quick_snapshot_interval = 1;
+    CollideStage stability; // the linear stability of the paper's case (issue 17; no args)
 
     static std::string fill(std::string t,
                             const std::vector<std::pair<std::string, std::string>>& kv) {
@@ -96,6 +97,8 @@ inline StageList load_stage_list(const std::filesystem::path& file) {
             s.movie_snapshot_interval = mv.at("snapshot_interval").get<double>();
             s.movie_quick_snapshot_interval = mv.at("quick_snapshot_interval").get<double>();
         }
+        const auto& st = j.at("stability");
+        s.stability = {st.at("name"), st.at("config"), st.at("description"), {}};
     } catch (const nlohmann::json::exception& e) {
         throw std::runtime_error(file.string() + ": " + e.what());
     }
