@@ -43,10 +43,6 @@ struct HydroOptions {
     bool quiet = false;
 };
 
-std::string time_label(double t) {
-    return fmt::format("{:g}", t);
-}
-
 hydro::HydroModel parse_model(core::Config& cfg, const std::string& s) {
     if (const auto m = hydro::parse_hydro_model(s)) return *m;
     cfg.fail("hydro.model", fmt::format("'{}' is not one of full, simplified", s));
@@ -269,7 +265,7 @@ int run_hydro_command(const HydroOptions& o) {
         check_initial_domain(initial, o.init_file, p.physics.closures);
     } else if (!o.init_dem.empty()) {
         const fs::path file =
-            fs::path(o.init_dem) / "profiles" / ("t=" + time_label(init_time) + ".csv");
+            fs::path(o.init_dem) / "profiles" / ("t=" + core::time_label(init_time) + ".csv");
         const auto c = read_profile_columns(file);
         try {
             fit = hydro::fit_dem_profile(c.y, c.nu, c.u_x, c.u_y, c.theta, width, even_degree,
@@ -310,7 +306,7 @@ int run_hydro_command(const HydroOptions& o) {
     core::CsvWriter history(out / "history.csv", {"t", "steps", "residual_norm"});
     auto last_print = std::chrono::steady_clock::now();
     auto on_profile = [&](const hydro::ProfileSnapshot& s) {
-        write_profile(out / "profiles" / ("t=" + time_label(s.time) + ".csv"), s);
+        write_profile(out / "profiles" / ("t=" + core::time_label(s.time) + ".csv"), s);
     };
     auto on_progress = [&](double t, long steps, double residual) {
         history.row({t, static_cast<double>(steps), residual});
@@ -337,7 +333,7 @@ int run_hydro_command(const HydroOptions& o) {
     j["initial_condition"] = init_info;
     j["profiles"] = json::array();
     for (const auto& snap : result.profiles)
-        j["profiles"].push_back(time_label(snap.time));
+        j["profiles"].push_back(core::time_label(snap.time));
     j["config_hash"] = core::hash_hex(cfg.canonical_text());
     j["version"] = GRANSHEAR_VERSION;
     core::write_json_atomic(out / "summary.json", j);

@@ -278,4 +278,17 @@ std::vector<std::uint8_t> unframe_blob(const char (&magic)[8], std::uint32_t ver
     return std::vector<std::uint8_t>(blob.begin() + header, blob.end());
 }
 
+std::string time_label(double t, double resolution) {
+    if (!(resolution > 0) || !std::isfinite(t)) return fmt::format("{:g}", t);
+    for (int digits = 0; digits <= 15; ++digits) {
+        const double scale = std::pow(10.0, digits);
+        const double r = std::round(t * scale) / scale;
+        if (std::abs(r - t) < 0.5 * resolution) {
+            std::string s = fmt::format("{:.{}f}", r, digits);
+            return s == "-0" ? "0" : s;
+        }
+    }
+    return fmt::format("{}", t);
+}
+
 } // namespace gs::core

@@ -72,4 +72,10 @@ CsvTable parse_csv(std::string_view text, const std::string& source,
 // "%.17g"-style shortest round-trip formatting used by all writers.
 std::string format_double(double v);
 
+// The time in an output file's name (snapshots/t=<label>.csv, profiles/t=<label>.csv): with a
+// resolution (the time step) the shortest decimal within resolution/2 of t, so that the step
+// nearest to a requested t = 15 is named "15" however dt divides it (14.99995 at dt = 1.26e-4);
+// without one, t with 6 significant digits ({:g}).
+std::string time_label(double t, double resolution = 0.0);
+
 } // namespace gs::core

@@ -39,16 +39,22 @@ std::vector<std::uint8_t> read_run_checkpoint(const fs::path& dir) {
 }
 
 // The steps of output.snapshot_times and every output.snapshot_interval, sorted (a step of
-// the interval that is one of the times is not repeated).
-std::vector<std::int64_t> due_snapshots(const DemRunControl& rc) {
+// the interval that is one of the times is not repeated).  The k-th snapshot of the interval is
+// the step nearest to k x interval (not k times the interval's step count, which drifts when
+// dt does not divide the interval), so that it is named k x interval (core::time_label).
+std::vector<std::int64_t> due_snapshots(const DemRunControl& rc, double dt) {
     std::vector<std::int64_t> s;
     for (auto st : rc.snapshot_steps)
         if (st <= rc.steps_total) s.push_back(st);
     std::sort(s.begin(), s.end());
     if (rc.snapshot_every > 0) {
         std::vector<std::int64_t> every;
-        for (std::int64_t st = 0; st <= rc.steps_total; st += rc.snapshot_every)
+        for (std::int64_t k = 0;; ++k) {
+            const auto st = static_cast<std::int64_t>(
+                std::llround(static_cast<double>(k) * rc.snapshot_interval / dt));
+            if (st > rc.steps_total) break;
             if (!std::binary_search(s.begin(), s.end(), st)) every.push_back(st);
+        }
         std::vector<std::int64_t> merged;
         std::merge(s.begin(), s.end(), every.begin(), every.end(), std::back_inserter(merged));
         s = std::move(merged);
@@ -62,7 +68,7 @@ DemRun::DemRun(std::string config_text, const dem::DemParams& params, const DemR
     : config_text_(std::move(config_text)), params_(params), rc_(rc), out_(std::move(out)) {
     sim_ = std::make_unique<dem::Simulation>(params_);
     observer_ = std::make_unique<RunObserver>(*sim_, rc_, out_);
-    snapshot_steps_ = due_snapshots(rc_);
+    snapshot_steps_ = due_snapshots(rc_, params_.dt);
     observer_->start(*sim_);
     while (next_snap_ < snapshot_steps_.size() && snapshot_steps_[next_snap_] == 0) {
         write_snapshot(0);
@@ -112,7 +118,7 @@ std::unique_ptr<DemRun> DemRun::resume(const fs::path& dir, const dem::DemParams
         throw std::invalid_argument(
             fmt::format("{}: {}", (dir / "checkpoint.bin").string(), e.what()));
     }
-    run->snapshot_steps_ = due_snapshots(rc);
+    run->snapshot_steps_ = due_snapshots(rc, run->params_.dt);
     return run;
 }
 
@@ -120,7 +126,7 @@ void DemRun::write_snapshot(double t) {
     // The formats of output.snapshot_format (driver/snapshot_writers.hpp), all from one frame.
     const auto frame = snapshot_frame(*sim_);
     const fs::path dir = out_ / "snapshots";
-    const std::string label = fmt::format("t={:g}", t);
+    const std::string label = "t=" + core::time_label(t, params_.dt);
     const auto& formats = rc_.snapshot_formats;
     if (formats.csv) write_snapshot_csv(dir / (label + ".csv"), frame);
     if (formats.xyz) write_snapshot_xyz(dir / (label + ".xyz"), frame);
@@ -132,7 +138,7 @@ void DemRun::write_snapshot(double t) {
         for (std::size_t k = 0; k <= next_snap_ && k < snapshot_steps_.size(); ++k) {
             if (k > 0 && snapshot_steps_[k] == snapshot_steps_[k - 1]) continue;
             const double tk = static_cast<double>(snapshot_steps_[k]) * params_.dt;
-            series.emplace_back(tk, fmt::format("t={:g}.vtu", tk));
+            series.emplace_back(tk, "t=" + core::time_label(tk, params_.dt) + ".vtu");
         }
         write_snapshot_series(dir / "snapshots.pvd", series);
     }

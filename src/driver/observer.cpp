@@ -1,5 +1,6 @@
 #include "driver/observer.hpp"
 
+#include "core/io.hpp"
 #include "core/paper_values.hpp"
 #include "core/units.hpp"
 #include "fields/block_average.hpp"
@@ -24,10 +25,6 @@ namespace {
 constexpr const char* kStressUnitNote =
     "P* = P / (rho_p U^2/4), rho_p = 4 m/(pi sigma^2), U = 2: rho_p U^2/4 = 4/pi in simulation "
     "units, so P* = (pi/4) P_sim (force per length)";
-
-std::string time_label(double t) {
-    return fmt::format("{:g}", t);
-}
 
 void add_wall_sums(dem::WallSums& a, const dem::WallSums& b) {
     a.steps += b.steps;
@@ -289,8 +286,10 @@ void RunObserver::write_window(ProfileWindow& w) {
     if (w.written) return;
     w.written = true;
     if (w.slabs.samples() == 0) return;
-    write_profile(out_ / "profiles" / ("t=" + time_label(w.time) + ".csv"), w.slabs.profile());
-    write_cell_fields(out_ / "fields" / ("t=" + time_label(w.time) + ".csv"), w.cells.fields());
+    write_profile(out_ / "profiles" / ("t=" + core::time_label(w.time) + ".csv"),
+                  w.slabs.profile());
+    write_cell_fields(out_ / "fields" / ("t=" + core::time_label(w.time) + ".csv"),
+                      w.cells.fields());
     w.slabs.clear();
     w.cells.clear();
 }

@@ -134,3 +134,22 @@ TEST(CliDem, ShortRunWritesItsOutputs) {
     }
     fs::remove_all(out);
 }
+
+// A snapshot is named by the time asked for, not by the float of its step: with a dt that does
+// not divide t = 0.15, the nearest step (t = 0.150018...) is still t=0.15 (it was t=0.150018),
+// and the interval's k-th snapshot is the step nearest to k x 0.1 (it drifted to 0.2001).
+TEST(CliDem, SnapshotsAreNamedByTheTimeAskedFor) {
+    const auto out = tmpdir("snapnames");
+    const auto r = run("dem " + kPaper + " --out " + out.string() +
+                       " --set run.dt=1.2649110640673518e-4 --set run.t_end=0.25" +
+                       " --set fields.enabled=false --set system.n_particles=500" +
+                       " --set \"output.snapshot_times=[0.05,0.15]\"" +
+                       " --set output.snapshot_interval=0.1 -q");
+    ASSERT_EQ(r.code, 0) << r.output;
+    std::set<std::string> names;
+    for (const auto& f : fs::directory_iterator(out / "snapshots"))
+        names.insert(f.path().filename().string());
+    EXPECT_EQ(names, (std::set<std::string>{"t=0.csv", "t=0.05.csv", "t=0.1.csv", "t=0.15.csv",
+                                            "t=0.2.csv"}));
+    fs::remove_all(out);
+}
