@@ -13,6 +13,7 @@ set(_py_libs granshear_config granshear_driver granshear_fields granshear_kineti
              granshear_steady granshear_hydro granshear_dem granshear_core)
 if(TARGET granshear_stability)
   list(APPEND _py_libs granshear_stability)
+  target_sources(granshear_python PRIVATE stability.cpp)
   target_compile_definitions(granshear_python PRIVATE GRANSHEAR_HAS_STABILITY=1)
 endif()
 target_link_libraries(granshear_python PRIVATE ${_py_libs} OpenMP::OpenMP_CXX)
