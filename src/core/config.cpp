@@ -260,11 +260,10 @@ void Config::check_all_used_in(const std::vector<std::string>& sections) const {
             fail(k, "unknown key (misspelled, or not used by this command)");
     }
     // A top-level section nobody knows about is a typo too.
-    static const char* known[] = {"system",  "particle",  "contact",    "wall",
-                                  "init",    "run",       "output",     "neighbor",
-                                  "kinetic", "steady",    "hydro",      "fields",
-                                  "collide", "reproduce", "checkpoint", "johnson_jackson",
-                                  "stability"};
+    static const char* known[] = {
+        "system",     "particle",        "contact",  "wall",  "init",   "run",     "output",
+        "neighbor",   "kinetic",         "steady",   "hydro", "fields", "collide", "reproduce",
+        "checkpoint", "johnson_jackson", "stability"};
     for (const auto& k : leaves) {
         auto top = k.substr(0, k.find('.'));
         bool ok = false;

@@ -129,13 +129,13 @@ ShearingWaveAmplification shearing_wave_amplification(double nu, double e,
     a.strain = strain;
     // RK4 is stable for dt |lambda| < 2.8: bound |lambda| by the row-sum norm at the window's
     // ends (the largest |k_y|) and keep dt ||M|| <= 0.5.
-    const double norm = std::max(
-        uniform_shear_matrix(nu, e, cl, kx, ky0).cwiseAbs().rowwise().sum().maxCoeff(),
-        uniform_shear_matrix(nu, e, cl, kx, ky0 - kx * strain)
-            .cwiseAbs()
-            .rowwise()
-            .sum()
-            .maxCoeff());
+    const double norm =
+        std::max(uniform_shear_matrix(nu, e, cl, kx, ky0).cwiseAbs().rowwise().sum().maxCoeff(),
+                 uniform_shear_matrix(nu, e, cl, kx, ky0 - kx * strain)
+                     .cwiseAbs()
+                     .rowwise()
+                     .sum()
+                     .maxCoeff());
     steps = std::max(steps, static_cast<int>(std::ceil(strain * norm / 0.5)));
     const int marks = 200;
     steps = marks * ((steps + marks - 1) / marks);

@@ -102,8 +102,8 @@ TEST(BoxesCli, ShippedBoxesRunAndReportBesideTheTheory) {
     // Cooling: Haff's law fitted beside the theory's Haff time.
     {
         const auto out = root / "hcs";
-        const auto r = gs::test::run_cli("dem " + config("hcs.toml") + " --set run.t_end=20 --out " +
-                                         out.string() + " -q");
+        const auto r = gs::test::run_cli("dem " + config("hcs.toml") +
+                                         " --set run.t_end=20 --out " + out.string() + " -q");
         ASSERT_EQ(r.code, 0) << r.output;
         std::ifstream in(out / "summary.json");
         const auto s = nlohmann::json::parse(in);

@@ -187,11 +187,12 @@ TEST(ValidateHomogeneous, HaffLawUniformShearAndLeesEdwardsEnginesAgainstReferen
         char when[64];
         const std::time_t now = std::time(nullptr);
         std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%S%z", std::gmtime(&now));
-        out["about"] = "Reference of ValidateHomogeneous (tests/validate/test_validate_homogeneous.cpp): "
-                       "Haff fits of the periodic box (N = 2000, nu = 0.1, frictionless) and the "
-                       "uniform shear flow (N = 400, shear rate 1, nu = 0.1, 0.2, frictionless), "
-                       "seeds 1-4, the lazy engine. Regenerate: GRANSHEAR_WRITE_REFERENCE=1 "
-                       "build/release/tests/validate/test_validate_homogeneous (writes this file).";
+        out["about"] =
+            "Reference of ValidateHomogeneous (tests/validate/test_validate_homogeneous.cpp): "
+            "Haff fits of the periodic box (N = 2000, nu = 0.1, frictionless) and the "
+            "uniform shear flow (N = 400, shear rate 1, nu = 0.1, 0.2, frictionless), "
+            "seeds 1-4, the lazy engine. Regenerate: GRANSHEAR_WRITE_REFERENCE=1 "
+            "build/release/tests/validate/test_validate_homogeneous (writes this file).";
         out["generated"] = when;
         std::ofstream(kReference) << out.dump(1) << "\n";
         std::printf("wrote %s\n", kReference.c_str());
