@@ -48,6 +48,34 @@ double largest_diffusivity(double nu, double theta, double e, const kinetic::Clo
     return std::max((c.eta + c.xi) * st / nu, 2.0 * c.kappa * st / nu);
 }
 
+// RK4's time step on a grid of spacing h at (nu, theta): the explicit limits of diffusion and
+// sound.
+double explicit_time_step(double h, double nu, double theta, double e, const kinetic::Closures& cl,
+                          const TimeIntegrationSettings& s) {
+    return std::min(s.time_step_factor * h * h / largest_diffusivity(nu, theta, e, cl),
+                    0.2 * h / std::sqrt(theta));
+}
+
+// The nonlinear hydro of one wavelength 2 pi / k of a periodic (or sheared-periodic) domain about
+// the base state (nu, theta0), RK4 at the explicit stability limit of the grid (diffusion and
+// sound); the output times are the caller's.
+hydro::HydroParameters one_wavelength_run(hydro::HydroBoundary boundary, double k, double nu,
+                                          double theta0, double e, const kinetic::Closures& cl,
+                                          double shear_rate, const TimeIntegrationSettings& s) {
+    hydro::HydroParameters p;
+    p.model = hydro::HydroModel::full;
+    p.grid.boundary = boundary;
+    p.grid.channel_width = 2.0 * pi / k;
+    p.grid.intervals = s.points_per_wavelength;
+    p.physics.restitution = e;
+    p.physics.closures = cl;
+    p.physics.shear_rate = shear_rate;
+    p.integrator.kind = hydro::IntegratorKind::rk4;
+    p.integrator.time_step = explicit_time_step(p.grid.spacing(), nu, theta0, e, cl, s);
+    p.start_time = 0.0;
+    return p;
+}
+
 void finish(GrowthCheck& g) {
     g.relative_error = std::abs(g.measured - g.predicted) / std::abs(g.predicted);
     g.amplitude_start = g.amplitude.front();
@@ -80,19 +108,7 @@ GrowthCheck hcs_growth_by_time_integration(double nu, double e, const kinetic::C
         std::max({std::abs(x(0)) / nu, std::abs(x(1)), std::abs(x(2)), std::abs(x(3))});
     x *= s.amplitude / scale;
 
-    hydro::HydroParameters p;
-    p.model = hydro::HydroModel::full;
-    p.grid.boundary = hydro::HydroBoundary::periodic;
-    p.grid.channel_width = 2.0 * pi / k;
-    p.grid.intervals = s.points_per_wavelength;
-    p.physics.restitution = e;
-    p.physics.closures = cl;
-    const double h = p.grid.spacing();
-    p.integrator.kind = hydro::IntegratorKind::rk4;
-    p.integrator.time_step =
-        std::min(s.time_step_factor * h * h / largest_diffusivity(nu, theta0, e, cl),
-                 0.2 * h / std::sqrt(theta0));
-    p.start_time = 0.0;
+    auto p = one_wavelength_run(hydro::HydroBoundary::periodic, k, nu, theta0, e, cl, 0.0, s);
     const double K = kinetic::uniform_dissipation_coefficient(nu, e, cl);
     const double t0 = kinetic::haff_time(nu, e, theta0, cl);
     const double window = s.window > 0 ? s.window : 4.0 / std::abs(s_mode.real());
@@ -133,9 +149,7 @@ GrowthCheck hcs_growth_by_time_integration(double nu, double e, const kinetic::C
             mean += th;
         mean /= static_cast<double>(last.theta.size());
         auto settings = p.integrator;
-        settings.time_step =
-            std::min(s.time_step_factor * h * h / largest_diffusivity(nu, mean, e, cl),
-                     0.2 * h / std::sqrt(mean));
+        settings.time_step = explicit_time_step(p.grid.spacing(), nu, mean, e, cl, s);
         auto integ = hydro::make_integrator(sys, settings, p.output_times[i - 1], state);
         if (integ->advance_to(p.output_times[i]) != hydro::AdvanceStatus::ok)
             throw std::runtime_error("hcs growth check: the run stopped: " + integ->message());
@@ -197,19 +211,8 @@ GrowthCheck usf_growth_by_time_integration(double nu, double e, const kinetic::C
     x *= s.amplitude / scale;
     const bool use_density = std::abs(x(0)) / nu > 1e-3 * s.amplitude;
 
-    hydro::HydroParameters p;
-    p.model = hydro::HydroModel::full;
-    p.grid.boundary = hydro::HydroBoundary::sheared_periodic;
-    p.grid.channel_width = 2.0 * pi / k;
-    p.grid.intervals = s.points_per_wavelength;
-    p.physics.restitution = e;
-    p.physics.closures = cl;
-    p.physics.shear_rate = gamma;
-    const double h = p.grid.spacing();
-    p.integrator.kind = hydro::IntegratorKind::rk4;
-    p.integrator.time_step =
-        std::min(s.time_step_factor * h * h / largest_diffusivity(nu, theta0, e, cl), 0.2 * h / st);
-    p.start_time = 0.0;
+    auto p =
+        one_wavelength_run(hydro::HydroBoundary::sheared_periodic, k, nu, theta0, e, cl, gamma, s);
     const double window = s.window > 0 ? s.window : 4.0 / std::abs(s_mode.real());
     p.output_times.clear();
     for (int i = 0; i <= s.outputs; ++i)
