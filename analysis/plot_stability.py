@@ -20,6 +20,20 @@ def load(out, name):
     return np.genfromtxt(path, delimiter=",", names=True)
 
 
+def couette_spectrum_panel(ax, spec, xlabel, ylabel, title, title_size=None):
+    """The plane Couette eigenvalues of couette_spectrum.csv in the complex plane, one colour per
+    k_x (also Fig. 13 of `granshear reproduce`'s report)."""
+    for kx in np.unique(spec["kx"]):
+        m = spec["kx"] == kx
+        lab = "k_x = 0" if kx == 0 else "L_x = %.0f" % (2 * np.pi / kx)
+        ax.plot(spec["im"][m], spec["re"][m], "o", ms=3, label=lab)
+    ax.axhline(0, color="k", lw=0.6)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=title_size)
+    ax.legend(fontsize=7)
+
+
 def growth_rates(out, s, fig_dir):
     hcs = load(out, "hcs_modes.csv")
     usf = load(out, "usf_layering_modes.csv")
@@ -52,15 +66,8 @@ def growth_rates(out, s, fig_dir):
         ax[1].set_title(f"USF layering modes: {state}")
         ax[1].legend(fontsize=7)
     if spec is not None:
-        for kx in np.unique(spec["kx"]):
-            m = spec["kx"] == kx
-            lab = "k_x = 0" if kx == 0 else "L_x = %.0f" % (2 * np.pi / kx)
-            ax[2].plot(spec["im"][m], spec["re"][m], "o", ms=3, label=lab)
-        ax[2].axhline(0, color="k", lw=0.6)
-        ax[2].set_xlabel("Im s (2 sigma/U)^-1")
-        ax[2].set_ylabel("Re s")
-        ax[2].set_title("plane Couette: the 40 leading eigenvalues per k_x")
-        ax[2].legend(fontsize=7)
+        couette_spectrum_panel(ax[2], spec, "Im s (2 sigma/U)^-1", "Re s",
+                               "plane Couette: the 40 leading eigenvalues per k_x")
     fig.tight_layout()
     fig.savefig(os.path.join(fig_dir, "growth_rates.png"), dpi=110)
     plt.close(fig)

@@ -26,6 +26,7 @@ import numpy as np  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import plot_stability  # noqa: E402  (the stability figures' panels)
 import reproduce_methods as rm  # noqa: E402
 import reproduce_stages as rs  # noqa: E402
 from paper_values import PAPER  # noqa: E402  (data/paper_values.json)
@@ -662,15 +663,8 @@ def fig_stability(S, out, quick, A):
     ax[1].set_ylabel("growth rate / shear rate")
     ax[1].set_title("(b) uniform shear flow, layering modes", fontsize=9)
     if spec is not None:
-        for kx in np.unique(spec["kx"]):
-            m = spec["kx"] == kx
-            lab = "k_x = 0" if kx == 0 else "L_x = %.0f" % (2 * np.pi / kx)
-            ax[2].plot(spec["im"][m], spec["re"][m], "o", ms=3, label=lab)
-        ax[2].axhline(0, color="k", lw=0.6)
-        ax[2].set_xlabel("Im s")
-        ax[2].set_ylabel("Re s (2σ/U)⁻¹")
-        ax[2].set_title("(c) plane Couette: leading eigenvalues", fontsize=9)
-        ax[2].legend(fontsize=7)
+        plot_stability.couette_spectrum_panel(ax[2], spec, "Im s", "Re s (2σ/U)⁻¹",
+                                              "(c) plane Couette: leading eigenvalues", title_size=9)
     if lc is not None:
         m0 = lc["chi_printed"] == 0
         for i, nu in enumerate(np.unique(lc["nu"][m0])):
