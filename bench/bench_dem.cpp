@@ -4,6 +4,8 @@
 // GRANSHEAR_LATE_SNAPSHOT, default out/paper-dem/snapshots/t=380.csv).
 // Usage: bench_dem [--benchmark_filter=...].  Arguments: threads, then the free flight
 // (1: lazy, the default engine; 0: sweep, every disk integrated every step).
+#include "cli/config_files.hpp"
+#include "cli/dem_config.hpp"
 #include "core/io.hpp"
 #include "dem/simulation.hpp"
 
@@ -187,6 +189,55 @@ void boxes(benchmark::State& st) {
     st.SetLabel(std::string(names[state]) + (lazy ? " lazy" : " sweep"));
 }
 
+// A late state of any configuration (the clustering study's densest points above all,
+// docs/sweep.md): GRANSHEAR_STUDY_CONFIG names the run's config.toml, GRANSHEAR_STUDY_SNAPSHOT
+// a snapshot of that run (positions and velocities; the contact history starts empty).  The
+// configuration's own thread count and engine; 20 chunks of 500 steps (t -> t + 4).
+void study(benchmark::State& st) {
+    const char* config = std::getenv("GRANSHEAR_STUDY_CONFIG");
+    const char* snapshot = std::getenv("GRANSHEAR_STUDY_SNAPSHOT");
+    if (!config || !snapshot) {
+        st.SkipWithError("set GRANSHEAR_STUDY_CONFIG and GRANSHEAR_STUDY_SNAPSHOT");
+        return;
+    }
+    std::unique_ptr<dem::Simulation> sim;
+    try {
+        auto cfg = cli::load_config(config, {});
+        auto p = cli::dem_params_from_config(cfg);
+        const auto t = core::read_csv(snapshot);
+        dem::Particles s;
+        s.resize(t.rows());
+        s.x = t.col("x");
+        s.y = t.col("y");
+        s.vx = t.col("vx");
+        s.vy = t.col("vy");
+        s.omega = t.col("omega");
+        if (static_cast<std::int64_t>(t.rows()) != p.system.n_particles)
+            throw std::runtime_error("the snapshot's disks are not the configuration's");
+        omp_set_num_threads(p.threads > 0 ? p.threads : omp_get_max_threads());
+        sim = std::make_unique<dem::Simulation>(p, s);
+    } catch (const std::exception& e) {
+        st.SkipWithError(e.what());
+        return;
+    }
+    sim->advance(500); // (the contact history built up)
+    const std::int64_t chunk = 500;
+    const auto i0 = sim->integrated_particle_steps();
+    const auto c0 = sim->collisions();
+    for (auto _ : st)
+        sim->advance(chunk);
+    const double ps =
+        static_cast<double>(st.iterations()) * chunk * static_cast<double>(sim->particles().size());
+    st.counters["ns_per_particle_step"] =
+        benchmark::Counter(ps * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+    st.counters["active_fraction"] =
+        static_cast<double>(sim->integrated_particle_steps() - i0) / ps;
+    st.counters["collisions_per_particle_step"] =
+        2.0 * static_cast<double>(sim->collisions() - c0) / ps;
+    st.counters["N"] = static_cast<double>(sim->particles().size());
+    st.counters["threads"] = sim->threads_used();
+}
+
 BENCHMARK_CAPTURE(run, dilute, std::string("dilute"))
     ->ArgsProduct({{1, 2}, {1, 0}})
     ->Iterations(8)
@@ -208,4 +259,5 @@ BENCHMARK(boxes)
     ->Iterations(8)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+BENCHMARK(study)->Iterations(20)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();
