@@ -49,6 +49,9 @@ constexpr std::size_t kPrefetch = 8;
 // ... and in the contact pass (its stages: kContactPrefetch, half and a quarter of it ahead;
 // 16 and 32 measured no faster at N = 1e6).
 constexpr std::size_t kContactPrefetch = 8;
+// ... in systems of this many disks at least (smaller ones are in cache: the prefetches only
+// cost instructions there).
+constexpr std::int64_t kPrefetchMinParticles = 20000;
 
 // x + l round((ref - x) / l): the image of x nearest to ref.  Nearly always x itself or one
 // box length away (the anchor of a free disk is within skin/2 of its build position in some
@@ -163,9 +166,11 @@ class LazyEngine final : public Engine {
     std::int64_t predict_touch(const B& b, std::int32_t i, std::int32_t j, std::int64_t step,
                                double xi, double yi, double xj, double yj) const;
     void schedule(const Wake& w, std::int64_t at);
-    double free_x(std::int32_t i, std::int64_t step) const;
+    // A free disk's position at `step` (always inlined: as calls they were 12 % of a dense
+    // channel's step, docs/dem.md).
+    inline __attribute__((always_inline)) double free_x(std::int32_t i, std::int64_t step) const;
     template <class B>
-    double free_y(std::int32_t i, std::int64_t step) const;
+    inline __attribute__((always_inline)) double free_y(std::int32_t i, std::int64_t step) const;
     template <class B>
     void sync_positions_with(const B& b) const;
     // Lees-Edwards: the displacement per step of a free disk about the shear of its build
@@ -195,6 +200,7 @@ class LazyEngine final : public Engine {
         // (the rest is copied from the records at the end of advance()).
         permute_into(records_, perm, sort_scratch_records_);
         permute_into(free_, perm, sort_scratch_free_);
+        permute_into(active_flag_, perm, sort_scratch_flag_);
         permute_into(s_.x, perm, sort_scratch_double_);
         permute_into(s_.y, perm, sort_scratch_double_);
         full_flush_ = true;
@@ -218,6 +224,10 @@ class LazyEngine final : public Engine {
         std::uint8_t pad[3];      // explicit: checkpoints hold no indeterminate bytes
     };
     std::vector<FreeState> free_;
+    // free_[i].active of every disk, one byte each (a few kB, in L1): the contact pass and the
+    // touch predictions read it for every listed partner, and skip an active partner of
+    // lower index without fetching its free state.
+    std::vector<std::uint8_t> active_flag_;
     std::vector<std::int32_t> touching_prev_; // half-list slots touching at the last pass
     std::vector<std::uint8_t> active_status_; // integrate_active's per-slot marks
     // The full neighbour list (both directions): partner and the pair's half-list slot.
@@ -257,6 +267,7 @@ class LazyEngine final : public Engine {
     std::vector<std::pair<Wake, std::int64_t>> predicted_; // a rebuild's predicted wakes
     std::vector<std::int32_t> full_fill_;                  // build_full_list's cursors
     std::vector<FreeState> sort_scratch_free_;
+    std::vector<std::uint8_t> sort_scratch_flag_;
     std::vector<DiskRecord> sort_scratch_records_;
     std::vector<std::pair<std::int32_t, std::int64_t>> pending_wakes_; // (partner, step)
     // Re-anchoring: the disks re-anchored since the last rebuild (their cells in the list's
@@ -280,7 +291,7 @@ class LazyEngine final : public Engine {
     std::vector<ExtraEntry> extra_full_;
 };
 
-double LazyEngine::free_x(std::int32_t i, std::int64_t step) const {
+inline double LazyEngine::free_x(std::int32_t i, std::int64_t step) const {
     const FreeState& f = free_[i];
     const double x = f.x + static_cast<double>(step - f.step) * f.hx;
     // The image nearest to the build position: the frame in which active disks drift.
@@ -288,7 +299,7 @@ double LazyEngine::free_x(std::int32_t i, std::int64_t step) const {
 }
 
 template <class B>
-double LazyEngine::free_y(std::int32_t i, std::int64_t step) const {
+inline double LazyEngine::free_y(std::int32_t i, std::int64_t step) const {
     const FreeState& f = free_[i];
     const double y = f.y + static_cast<double>(step - f.step) * f.hy;
     // (Under Lees-Edwards a disk is replaced by its image only with its x and u_x: at a
@@ -377,6 +388,7 @@ void LazyEngine::reset_lazy() {
     active.active = 1;
     core::reserve_huge_pages(free_, n);
     free_.assign(n, active);
+    active_flag_.assign(n, 1);
     active_list_.resize(n);
     for (std::size_t i = 0; i < n; ++i)
         active_list_[i] = static_cast<std::int32_t>(i);
@@ -658,8 +670,11 @@ std::int64_t LazyEngine::predict_touch(const B& b, std::int32_t i, std::int32_t 
         wx -= b.image_velocity(image) * p_.dt;
     } else {
         (void)b;
-        dx -= box_.lx * std::nearbyint(dx / box_.lx);
-        if (box_.periodic_y) dy -= box_.ly * std::nearbyint(dy / box_.ly);
+        // (The division only where it can matter: within half a period the image shift
+        // is 0, and d - l 0 = d, the same bits.)
+        if (std::fabs(dx) > 0.5 * box_.lx) dx -= box_.lx * std::nearbyint(dx / box_.lx);
+        if (box_.periodic_y && std::fabs(dy) > 0.5 * box_.ly)
+            dy -= box_.ly * std::nearbyint(dy / box_.ly);
     }
     const double sigma = p_.system.diameter * (1.0 + kInflate);
     const double c = dx * dx + dy * dy - sigma * sigma;
@@ -705,6 +720,7 @@ void LazyEngine::wake(const B&, std::int32_t i, std::int64_t step) {
     r.ax_prev = r.ay_prev = r.alpha_prev = 0.0;
     r.ax = r.ay = r.alpha = 0.0;
     free_[i].active = 1;
+    active_flag_[i] = 1;
     // Kept active for the next three steps at least (as if it had felt a force now): a
     // predicted touch is up to kWakeMargin steps ahead.
     r.forced = step;
@@ -790,7 +806,7 @@ void LazyEngine::integrate_active(B& b) {
         free_[i].hx = hx;
         free_[i].hy = hy;
         auto predict = [&](std::int32_t j) {
-            if (free_[j].active) return true; // checked at every step while j is active
+            if (active_flag_[j]) return true; // checked at every step while j is active
             const std::int64_t touch =
                 predict_touch(b, i, j, n, r.x, r.y, free_x(j, n), free_y<B>(j, n));
             if (touch < 0) return true;
@@ -804,6 +820,7 @@ void LazyEngine::integrate_active(B& b) {
         for (std::int32_t e = extra_head_[i]; e >= 0; e = extra_full_[e].next)
             if (!predict(extra_full_[e].j)) return false;
         free_[i].active = 0;
+        active_flag_[i] = 0;
         ++free_[i].generation;
         free_[i].x = r.x;
         free_[i].y = r.y;
@@ -834,11 +851,12 @@ void LazyEngine::integrate_active(B& b) {
     auto& status = active_status_; // 0: updated, 1: quiet, 3: updated, now past skin/2
     status.assign(static_cast<std::size_t>(n_active), 0);
     exceeded_.clear();
+    const bool prefetch = static_cast<std::int64_t>(s_.size()) >= kPrefetchMinParticles;
     auto phase1 = [&](std::int64_t slot) {
         const std::int32_t i = active_list_[slot];
         // The active disks are scattered over the arrays (for large N in memory, not in
         // cache): fetch a later one's state while this one is integrated.
-        if (slot + static_cast<std::int64_t>(kPrefetch) < n_active)
+        if (prefetch && slot + static_cast<std::int64_t>(kPrefetch) < n_active)
             prefetch_state(active_list_[slot + kPrefetch]);
         if (rec[i].forced < quiet_before)
             status[slot] = 1;
@@ -1160,12 +1178,13 @@ void LazyEngine::pair_forces_active(const B& b) {
         thread_buffers_[static_cast<std::size_t>(t)].records.clear();
         thread_buffers_[static_cast<std::size_t>(t)].woken.clear();
     }
+    const bool prefetch = static_cast<std::int64_t>(s_.size()) >= kPrefetchMinParticles;
     auto contact_pass = [&](int t, std::int64_t first, std::int64_t last) {
         auto& rec = thread_buffers_[static_cast<std::size_t>(t)].records;
         auto& woken = thread_buffers_[static_cast<std::size_t>(t)].woken;
         for (std::int64_t slot = first; slot < last; ++slot) {
             const std::int32_t a = active_list_[slot];
-            if (slot + static_cast<std::int64_t>(kContactPrefetch) < n_active) {
+            if (prefetch && slot + static_cast<std::int64_t>(kContactPrefetch) < n_active) {
                 const std::int32_t later = active_list_[slot + kContactPrefetch];
                 __builtin_prefetch(&rs[later]);
                 __builtin_prefetch(&full_start_[later]);
@@ -1183,7 +1202,7 @@ void LazyEngine::pair_forces_active(const B& b) {
             }
             const double xa = rs[a].x, ya = rs[a].y;
             auto check = [&](std::int32_t c, std::int32_t q) __attribute__((always_inline)) {
-                const bool c_active = free_[c].active != 0;
+                const bool c_active = active_flag_[c] != 0;
                 if (c_active && c < a) return; // evaluated from c
                 const double xc = c_active ? rs[c].x : free_x(c, step);
                 const double yc = c_active ? rs[c].y : free_y<B>(c, step);
@@ -1318,6 +1337,9 @@ void LazyEngine::save_engine(core::ByteWriter& w) const {
 void LazyEngine::load_engine(core::ByteReader& r) {
     const std::uint64_t n = s_.size();
     r.vec(free_, n);
+    active_flag_.resize(n);
+    for (std::uint64_t i = 0; i < n; ++i)
+        active_flag_[i] = free_[i].active;
     r.pod(calendar_base_);
     r.pod(rebuild_due_);
     r.pod(integrated_particle_steps_);

@@ -51,10 +51,12 @@ struct InitParams {
 
 struct NeighborParams {
     double skin = 0.4; // Verlet skin in units of sigma
-    // Systems of at least this many particles are reordered by cell at every rebuild, so
-    // that neighbours are close in memory (large N); smaller ones keep their order (and the
-    // particle index is then the particle's identity).
-    std::int64_t sort_min_particles = 20000;
+    // Systems of at least this many particles are reordered by cell at rebuilds, so that
+    // neighbours are close in memory; smaller ones keep their order (and the particle index
+    // is then the particle's identity).  6000: the clustered channels of the clustering study
+    // (N = 6612 to 12397) ran 9-11 % faster sorted (docs/dem.md); the paper's 5000 disks are
+    // left in their order (and in their bits).
+    std::int64_t sort_min_particles = 6000;
     // ... at every sort_interval-th rebuild: between rebuilds a disk moves at most skin/2, so
     // the order decays slowly, and a sort of all arrays costs several rebuilds.
     std::int64_t sort_interval = 16;

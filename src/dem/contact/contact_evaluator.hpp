@@ -45,9 +45,11 @@ struct ContactForces {
 // dvx, dvy: c_i - c_j (for a wall disk c_j is the wall's velocity); spin_sum: w_i + w_j (w_i for a
 // wall disk).  `fresh`: the contact is seen for the first time at this step; its history is
 // then started (initial_tangential_stretch).  The history is advanced by one step of AB2.
-inline ContactForces evaluate_contact(const ContactParams& p, double dt, const ContactGeometry& g,
-                                      double dvx, double dvy, double spin_sum, bool fresh,
-                                      ContactHistory& h) {
+// Always inlined into the pair and wall loops (measured 2-4 % of a dense channel's step as a
+// call; the build's -ffp-contract=off keeps the bits of either).
+inline __attribute__((always_inline)) ContactForces
+evaluate_contact(const ContactParams& p, double dt, const ContactGeometry& g, double dvx,
+                 double dvy, double spin_sum, bool fresh, ContactHistory& h) {
     const double nx = g.dx / g.r, ny = g.dy / g.r; // n_ij from j to i
     const double tx = -ny, ty = nx;                // t_ij
     const double v_n = dvx * nx + dvy * ny;
