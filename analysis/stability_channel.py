@@ -16,26 +16,27 @@ Which instability, if any, is the first structure of the paper's DEM run?  Compa
   stability_channel.py analyse OUT   OUT/channel.json and OUT/channel.png
 """
 import json
-import math
-import os
 import subprocess
 import sys
 from pathlib import Path
 
 import numpy as np
 
+from clustering_phase import yoon_jenkins  # the module's kinetic.yoon_jenkins
+from stability_dem_check import e_bar, granshear  # the contact law's e_bar; the binary
+
 ROOT = Path(__file__).resolve().parent.parent
 NU_BAR = 0.121
 T_END = 380
 
 
-def granshear():
-    return os.environ.get("GRANSHEAR", str(ROOT / "build" / "release" / "src" / "granshear"))
-
-
 def e_yoon_jenkins():
-    eb = math.exp(-math.pi * 6.0 / math.sqrt(2 * 1.2e4 - 36.0))  # the contact law's e_bar
-    return eb - 0.2 + 2 * 0.04 * (1 + eb)
+    """The theory's e of the paper's contact law: Yoon-Jenkins (the kinetic library's, through
+    the Python module) of its e_bar (k_n = 1.2e4, eta_n = 6) with mu = 0.2."""
+    yj = yoon_jenkins()
+    if yj is None:
+        sys.exit("stability_channel.py: needs the granshear Python module (build/release/python)")
+    return float(yj(e_bar(), 0.2))
 
 
 def sh(cmd):

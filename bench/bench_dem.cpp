@@ -28,6 +28,19 @@ dem::DemParams paper(int threads, bool lazy) {
     return p;
 }
 
+// Positions, velocities and spins of a snapshot (the contact history starts empty).
+dem::Particles read_snapshot(const std::string& path) {
+    const auto t = core::read_csv(path);
+    dem::Particles s;
+    s.resize(t.rows());
+    s.x = t.col("x");
+    s.y = t.col("y");
+    s.vx = t.col("vx");
+    s.vy = t.col("vy");
+    s.omega = t.col("omega");
+    return s;
+}
+
 dem::Simulation make_state(const std::string& state, int threads, bool lazy) {
     auto p = paper(threads, lazy);
     if (state == "dilute") {
@@ -36,16 +49,8 @@ dem::Simulation make_state(const std::string& state, int threads, bool lazy) {
         return sim;
     }
     const char* env = std::getenv("GRANSHEAR_LATE_SNAPSHOT");
-    const std::string path = env ? env : "out/paper-dem/snapshots/t=380.csv";
-    auto t = core::read_csv(path);
-    dem::Particles s;
-    s.resize(t.rows());
-    s.x = t.col("x");
-    s.y = t.col("y");
-    s.vx = t.col("vx");
-    s.vy = t.col("vy");
-    s.omega = t.col("omega");
-    p.system.n_particles = static_cast<std::int64_t>(t.rows());
+    const auto s = read_snapshot(env ? env : "out/paper-dem/snapshots/t=380.csv");
+    p.system.n_particles = static_cast<std::int64_t>(s.size());
     return dem::Simulation(p, s);
 }
 
@@ -204,15 +209,8 @@ void study(benchmark::State& st) {
     try {
         auto cfg = cli::load_config(config, {});
         auto p = cli::dem_params_from_config(cfg);
-        const auto t = core::read_csv(snapshot);
-        dem::Particles s;
-        s.resize(t.rows());
-        s.x = t.col("x");
-        s.y = t.col("y");
-        s.vx = t.col("vx");
-        s.vy = t.col("vy");
-        s.omega = t.col("omega");
-        if (static_cast<std::int64_t>(t.rows()) != p.system.n_particles)
+        const auto s = read_snapshot(snapshot);
+        if (static_cast<std::int64_t>(s.size()) != p.system.n_particles)
             throw std::runtime_error("the snapshot's disks are not the configuration's");
         omp_set_num_threads(p.threads > 0 ? p.threads : omp_get_max_threads());
         sim = std::make_unique<dem::Simulation>(p, s);

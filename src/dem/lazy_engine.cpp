@@ -161,6 +161,10 @@ class LazyEngine final : public Engine {
     void place_reanchored(const B& b, std::int32_t i); // (into the cell of its build position)
     void merge_woken(std::size_t first);
     void prefetch_state(std::int32_t i) const;
+    // Software prefetches pay in systems of kPrefetchMinParticles disks or more only.
+    bool prefetching() const {
+        return static_cast<std::int64_t>(s_.size()) >= kPrefetchMinParticles;
+    }
     // Step at which the free disks i and j (positions at `step`) may first touch, or -1.
     template <class B>
     std::int64_t predict_touch(const B& b, std::int32_t i, std::int32_t j, std::int64_t step,
@@ -220,13 +224,13 @@ class LazyEngine final : public Engine {
         double xb, yb; // build position (the frame of the drifting coordinates)
         std::int64_t step;
         std::uint32_t generation; // bumped when the disk becomes free
-        std::uint8_t active;      // 1: integrated step by step
-        std::uint8_t pad[3];      // explicit: checkpoints hold no indeterminate bytes
+        std::uint8_t pad[4];      // explicit: checkpoints hold no indeterminate bytes
     };
     std::vector<FreeState> free_;
-    // free_[i].active of every disk, one byte each (a few kB, in L1): the contact pass and the
-    // touch predictions read it for every listed partner, and skip an active partner of
-    // lower index without fetching its free state.
+    // 1: the disk is integrated step by step (active), 0: in free flight.  A byte per disk, apart
+    // from the free states (a few kB, in L1): the contact pass and the touch predictions read
+    // it for every listed partner, and skip an active partner of lower index without fetching
+    // anything else of it.
     std::vector<std::uint8_t> active_flag_;
     std::vector<std::int32_t> touching_prev_; // half-list slots touching at the last pass
     std::vector<std::uint8_t> active_status_; // integrate_active's per-slot marks
@@ -326,7 +330,7 @@ void LazyEngine::sync_positions_with(const B&) const {
     if (synced_step_ == step_ || free_.size() != s_.size()) return;
     const auto n = static_cast<std::int32_t>(s_.size());
     for (std::int32_t i = 0; i < n; ++i)
-        if (!free_[i].active) {
+        if (!active_flag_[i]) {
             s_.x[i] = free_x(i, step_);
             s_.y[i] = free_y<B>(i, step_);
         }
@@ -385,7 +389,6 @@ void LazyEngine::reset_lazy() {
     const std::size_t n = s_.size();
     FreeState active{};
     active.step = step_;
-    active.active = 1;
     core::reserve_huge_pages(free_, n);
     free_.assign(n, active);
     active_flag_.assign(n, 1);
@@ -455,12 +458,12 @@ void LazyEngine::build_full_list(const B& b,
             // the half row's.
             std::int32_t own = full_start_[i + 1] - (nl_.start[i + 1] - nl_.start[i]);
             // In the same pass: when may each pair of free disks touch?
-            const bool i_free = predictions != nullptr && !free_[i].active;
+            const bool i_free = predictions != nullptr && !active_flag_[i];
             for (std::int32_t q = nl_.start[i]; q < nl_.start[i + 1]; ++q) {
                 const std::int32_t k = nl_.j[q];
                 full_[own++] = {k, q};
                 full_[bump(fill[k], 1)] = {i, q};
-                if (!i_free || free_[k].active) continue;
+                if (!i_free || active_flag_[k]) continue;
                 const std::int64_t touch =
                     predict_touch(b, i, k, step_, s_.x[i], s_.y[i], s_.x[k], s_.y[k]);
                 if (touch < 0) continue;
@@ -540,7 +543,7 @@ template <class B>
 void LazyEngine::reanchor(B& b, std::int32_t i, std::int64_t step) {
     ++reanchors_;
     FreeState& f = free_[i];
-    const bool active = f.active != 0;
+    const bool active = active_flag_[i] != 0;
     const double px = active ? records_[i].x : free_x(i, step);
     const double py = active ? records_[i].y : free_y<B>(i, step);
     // x drift of a build position per unit y since the rebuild (Lees-Edwards)
@@ -586,7 +589,7 @@ void LazyEngine::reanchor(B& b, std::int32_t i, std::int64_t step) {
         }
         const std::int32_t q = nl_.add_pair(a, c, sx, sy);
         add_extra_entry(a, c, q);
-        if (active || free_[k].active) return; // (checked at every step from the active one)
+        if (active || active_flag_[k]) return; // (checked at every step from the active one)
         const std::int64_t touch =
             predict_touch(b, i, k, step, px, py, free_x(k, step), free_y<B>(k, step));
         if (touch >= 0)
@@ -707,7 +710,7 @@ void LazyEngine::merge_woken(std::size_t first) {
 
 template <class B>
 void LazyEngine::wake(const B&, std::int32_t i, std::int64_t step) {
-    if (free_[i].active) return;
+    if (active_flag_[i]) return;
     if constexpr (B::sheared) free_shear_terms(i, -1.0);
     DiskRecord& r = records_[i];
     r.x = free_x(i, step);
@@ -719,7 +722,6 @@ void LazyEngine::wake(const B&, std::int32_t i, std::int64_t step) {
     r.vy_prev = r.vy;
     r.ax_prev = r.ay_prev = r.alpha_prev = 0.0;
     r.ax = r.ay = r.alpha = 0.0;
-    free_[i].active = 1;
     active_flag_[i] = 1;
     // Kept active for the next three steps at least (as if it had felt a force now): a
     // predicted touch is up to kWakeMargin steps ahead.
@@ -819,7 +821,6 @@ void LazyEngine::integrate_active(B& b) {
             if (!predict(full_[q].j)) return false;
         for (std::int32_t e = extra_head_[i]; e >= 0; e = extra_full_[e].next)
             if (!predict(extra_full_[e].j)) return false;
-        free_[i].active = 0;
         active_flag_[i] = 0;
         ++free_[i].generation;
         free_[i].x = r.x;
@@ -851,7 +852,7 @@ void LazyEngine::integrate_active(B& b) {
     auto& status = active_status_; // 0: updated, 1: quiet, 3: updated, now past skin/2
     status.assign(static_cast<std::size_t>(n_active), 0);
     exceeded_.clear();
-    const bool prefetch = static_cast<std::int64_t>(s_.size()) >= kPrefetchMinParticles;
+    const bool prefetch = prefetching();
     auto phase1 = [&](std::int64_t slot) {
         const std::int32_t i = active_list_[slot];
         // The active disks are scattered over the arrays (for large N in memory, not in
@@ -965,7 +966,7 @@ void LazyEngine::rebuild_lazy(B& b) {
         f.yb = s_.y[i];
         if constexpr (B::kind == BoundaryKind::walls)
             if (std::fabs(f.yb) > 0.5 * box_.ly - wall_reach) tb.near_wall.push_back(i);
-        if (f.active) {
+        if (active_flag_[i]) {
             rec[i].xb = f.xb;
             rec[i].yb = f.yb;
             tb.active.push_back(i);
@@ -988,7 +989,7 @@ void LazyEngine::rebuild_lazy(B& b) {
     if constexpr (B::sheared) {
         const RecordsAccess v = records();
         for (std::int32_t i = 0; i < n; ++i) {
-            if (free_[i].active)
+            if (active_flag_[i])
                 wrap_sheared(b, v, i);
             else
                 wrap_free_sheared(b, i);
@@ -1000,7 +1001,7 @@ void LazyEngine::rebuild_lazy(B& b) {
     auto positions = [&](ThreadBuffers& tb, std::int32_t i0, std::int32_t i1) {
         for (std::int32_t i = i0; i < i1; ++i) {
             double x, y;
-            if (free_[i].active) {
+            if (active_flag_[i]) {
                 DiskRecord& r = rec[i];
                 r.x = wrap(r.x, box_.lx);
                 if constexpr (B::periodic_y && !B::sheared) r.y = b.wrap_y(r.y);
@@ -1035,7 +1036,7 @@ void LazyEngine::rebuild_lazy(B& b) {
     if constexpr (B::sheared) {
         free_shear_ = FreeShearSums{};
         for (std::int32_t i = 0; i < n; ++i)
-            if (!free_[i].active) free_shear_terms(i, 1.0);
+            if (!active_flag_[i]) free_shear_terms(i, 1.0);
     }
     trigger_count_.assign(static_cast<std::size_t>(kMaxInterval), 0);
     for (int t = 0; t < nthreads; ++t) {
@@ -1103,7 +1104,7 @@ void LazyEngine::advance_lazy(B& b) {
         reanchor_now_ = exceeded_;
         if (auto* bucket = bucket_now())
             for (const Wake& w : *bucket)
-                if (w.j < 0 && !free_[w.i].active && free_[w.i].generation == w.gi)
+                if (w.j < 0 && !active_flag_[w.i] && free_[w.i].generation == w.gi)
                     reanchor_now_.push_back(w.i);
         rebuild_now = static_cast<std::int64_t>(reanchor_now_.size()) > reanchor_budget_;
     }
@@ -1118,7 +1119,7 @@ void LazyEngine::advance_lazy(B& b) {
         auto& bucket = *bucket_ptr;
         const std::size_t before = active_list_.size();
         for (const Wake& w : bucket)
-            if (w.j >= 0 && !free_[w.i].active && !free_[w.j].active &&
+            if (w.j >= 0 && !active_flag_[w.i] && !active_flag_[w.j] &&
                 free_[w.i].generation == w.gi && free_[w.j].generation == w.gj) {
                 wake(b, w.i, step_);
                 wake(b, w.j, step_);
@@ -1137,7 +1138,7 @@ void LazyEngine::compute_forces(B& b) {
     if constexpr (B::kind == BoundaryKind::walls) {
         const double reach2 = b.reach * b.reach;
         boundary_forces(b, records(), [&](std::int32_t i) {
-            if (free_[i].active) return true;
+            if (active_flag_[i]) return true;
             // A free disk within reach of a row starts being integrated now.
             const double yf = free_y<B>(i, step_);
             const double d0 = yf - b.rows[0].y_line, d1 = yf - b.rows[1].y_line;
@@ -1178,7 +1179,7 @@ void LazyEngine::pair_forces_active(const B& b) {
         thread_buffers_[static_cast<std::size_t>(t)].records.clear();
         thread_buffers_[static_cast<std::size_t>(t)].woken.clear();
     }
-    const bool prefetch = static_cast<std::int64_t>(s_.size()) >= kPrefetchMinParticles;
+    const bool prefetch = prefetching();
     auto contact_pass = [&](int t, std::int64_t first, std::int64_t last) {
         auto& rec = thread_buffers_[static_cast<std::size_t>(t)].records;
         auto& woken = thread_buffers_[static_cast<std::size_t>(t)].woken;
@@ -1312,8 +1313,8 @@ void LazyEngine::pair_forces_active(const B& b) {
 void LazyEngine::before_save() const {
     // (The build positions change at every rebuild: not flushed.)
     for (std::size_t i = 0; i < s_.size(); ++i) {
-        x_build_[i] = free_[i].active ? records_[i].xb : free_[i].xb;
-        y_build_[i] = free_[i].active ? records_[i].yb : free_[i].yb;
+        x_build_[i] = active_flag_[i] ? records_[i].xb : free_[i].xb;
+        y_build_[i] = active_flag_[i] ? records_[i].yb : free_[i].yb;
         last_forced_step_[i] = records_[i].forced;
     }
 }
@@ -1321,6 +1322,7 @@ void LazyEngine::before_save() const {
 void LazyEngine::save_engine(core::ByteWriter& w) const {
     // (The full list is rebuilt from the half list.)
     w.vec(free_);
+    w.vec(active_flag_);
     w.pod(calendar_base_);
     w.pod(rebuild_due_);
     w.pod(integrated_particle_steps_);
@@ -1337,9 +1339,7 @@ void LazyEngine::save_engine(core::ByteWriter& w) const {
 void LazyEngine::load_engine(core::ByteReader& r) {
     const std::uint64_t n = s_.size();
     r.vec(free_, n);
-    active_flag_.resize(n);
-    for (std::uint64_t i = 0; i < n; ++i)
-        active_flag_[i] = free_[i].active;
+    r.vec(active_flag_, n);
     r.pod(calendar_base_);
     r.pod(rebuild_due_);
     r.pod(integrated_particle_steps_);
@@ -1388,7 +1388,7 @@ void LazyEngine::load_engine(core::ByteReader& r) {
         boundary_);
     active_list_.clear();
     for (std::uint64_t i = 0; i < n; ++i)
-        if (free_[i].active) active_list_.push_back(static_cast<std::int32_t>(i));
+        if (active_flag_[i]) active_list_.push_back(static_cast<std::int32_t>(i));
     touching_prev_.clear();
     for (std::size_t q = 0; q < nl_.pairs(); ++q)
         if (nl_.touching[q]) touching_prev_.push_back(static_cast<std::int32_t>(q));

@@ -76,6 +76,24 @@ hydro::HydroParameters one_wavelength_run(hydro::HydroBoundary boundary, double 
     return p;
 }
 
+// The initial profile of a check: the base state (nu, u_x = shear_rate y, u_y = 0, theta0)
+// plus the mode Re(x e^{i k y}) on the run's grid, x = (d nu, d u_x, d u_y, d theta).
+hydro::FieldProfile base_plus_mode(const hydro::HydroGrid& grid, double k,
+                                   const Eigen::Vector4cd& x, double nu, double shear_rate,
+                                   double theta0) {
+    hydro::FieldProfile init;
+    for (int j = 0; j < grid.nodes(); ++j) {
+        const double y = grid.y(j);
+        const cd ph = std::exp(cd(0.0, k * y));
+        init.y.push_back(y);
+        init.nu.push_back(nu + (x(0) * ph).real());
+        init.u_x.push_back(shear_rate * y + (x(1) * ph).real());
+        init.u_y.push_back((x(2) * ph).real());
+        init.theta.push_back(theta0 + (x(3) * ph).real());
+    }
+    return init;
+}
+
 void finish(GrowthCheck& g) {
     g.relative_error = std::abs(g.measured - g.predicted) / std::abs(g.predicted);
     g.amplitude_start = g.amplitude.front();
@@ -121,17 +139,8 @@ GrowthCheck hcs_growth_by_time_integration(double nu, double e, const kinetic::C
     }
     p.report_interval = p.output_times.back();
 
-    hydro::FieldProfile init;
-    const int n = p.grid.nodes();
-    for (int j = 0; j < n; ++j) {
-        const double y = p.grid.y(j);
-        const cd ph = std::exp(cd(0.0, k * y));
-        init.y.push_back(y);
-        init.nu.push_back(nu + (x(0) * ph).real());
-        init.u_x.push_back(std::sqrt(theta0) * (x(1) * ph).real());
-        init.u_y.push_back(std::sqrt(theta0) * (x(2) * ph).real());
-        init.theta.push_back(theta0 * (1.0 + (x(3) * ph).real()));
-    }
+    // (theta0 = 1: the mode's velocities are in units of sqrt(theta0), its theta relative)
+    const hydro::FieldProfile init = base_plus_mode(p.grid, k, x, nu, 0.0, theta0);
     // The gas cools, so the diffusive limit of RK4's step grows like theta^(-1/2): the
     // integrator is restarted at every output with the step of the current mean temperature.
     hydro::HydroSystem sys(p.model, p.grid, p.physics);
@@ -169,7 +178,7 @@ GrowthCheck hcs_growth_by_time_integration(double nu, double e, const kinetic::C
     g.mode = to_string(mode);
     g.nu = nu, g.e = e, g.k = k;
     g.predicted = s_mode.real();
-    g.grid_points = n;
+    g.grid_points = p.grid.nodes();
     g.steps = run.summary.steps;
     double tau = 0, prev_t = 0, prev_root = 0;
     for (std::size_t i = 0; i < run.profiles.size(); ++i) {
@@ -219,17 +228,7 @@ GrowthCheck usf_growth_by_time_integration(double nu, double e, const kinetic::C
         p.output_times.push_back(window * i / s.outputs);
     p.report_interval = window;
 
-    hydro::FieldProfile init;
-    const int n = p.grid.nodes();
-    for (int j = 0; j < n; ++j) {
-        const double y = p.grid.y(j);
-        const cd ph = std::exp(cd(0.0, k * y));
-        init.y.push_back(y);
-        init.nu.push_back(nu + (x(0) * ph).real());
-        init.u_x.push_back(gamma * y + (x(1) * ph).real());
-        init.u_y.push_back((x(2) * ph).real());
-        init.theta.push_back(theta0 + (x(3) * ph).real());
-    }
+    const hydro::FieldProfile init = base_plus_mode(p.grid, k, x, nu, gamma, theta0);
     const auto run = hydro::run_hydro(p, init);
     if (run.summary.status != hydro::RunStatus::completed)
         throw std::runtime_error("usf growth check: the run stopped: " + run.summary.message);
@@ -239,7 +238,7 @@ GrowthCheck usf_growth_by_time_integration(double nu, double e, const kinetic::C
     g.mode = "layering";
     g.nu = nu, g.e = e, g.k = k;
     g.predicted = s_mode.real();
-    g.grid_points = n;
+    g.grid_points = p.grid.nodes();
     g.steps = run.summary.steps;
     for (const auto& snap : run.profiles) {
         const auto& pr = snap.profile;
