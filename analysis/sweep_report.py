@@ -480,6 +480,47 @@ def draw_all(S, figdir):
     return out
 
 
+def stability_overlay(S, figdir):
+    """[collect.stability]: the study's phase map under the linear-stability curves.
+
+    `granshear sweep --collect` has run `granshear stability` into DIR/stability; the curves
+    are L_c = Delta of its stability_map.csv (clustering_phase.draw).  Returns (figures, note):
+    the figure as (study, name, path), and a line for the report when it cannot be drawn.
+    """
+    ov = S.collect.get("stability")
+    if not ov:
+        return [], ""
+    study = ov["study"]
+    rec = read_json(S.root / "stability" / "stage.json") or {}
+    smap = S.root / "stability" / "stability_map.csv"
+    if rec.get("status") != "ok" or not smap.exists():
+        return [], (f"The stability overlay of study {study} is missing: `granshear stability` did "
+                    f"not succeed ({rec.get('status', 'not run')}; log: logs/stability.log).")
+    rows = []
+    widths = set()
+    for p, r in zip(S.plan.get("points", []), S.rows):
+        if r["study"] != study:
+            continue
+        try:
+            config = tomllib.loads((S.root / p["config"]).read_text())
+        except (OSError, tomllib.TOMLDecodeError):
+            config = {}
+        widths.add(number(dotted(config, "system.channel_width")))
+        rows.append({ov["x"]: r.get(ov["x"]), ov["y"]: r.get(ov["y"]),
+                     **({ov["panel"]: r.get(ov["panel"])} if ov.get("panel") else {}),
+                     "status": r["status"],
+                     "cluster_phase": "" if r["results"].get("cluster_phase") is None
+                     else r["results"]["cluster_phase"]})
+    if len(widths) != 1 or None in widths:
+        return [], (f"The stability overlay of study {study} needs one channel width "
+                    f"(system.channel_width) in all its points; found {sorted(map(str, widths))}.")
+    import clustering_phase as cp
+    out = figdir / f"{study}__stability_overlay.png"
+    cp.draw(rows, str(smap), str(out), float(widths.pop()), x=ov["x"], y=ov["y"],
+            panel=ov.get("panel") or "", cluster_times=S.cluster_times)
+    return [(study, "stability_overlay", out)], ""
+
+
 def safe(s):
     return "".join(c if c.isalnum() or c in "._-" else "_" for c in s)
 
@@ -495,7 +536,7 @@ def fmt(x):
     return html.escape(str(x))
 
 
-def write_html(S, head, figures, path):
+def write_html(S, head, figures, path, note=""):
     ok = sum(r["status"] == "ok" for r in S.rows)
     h = ["<!doctype html><html><head><meta charset='utf-8'><title>granshear sweep "
          f"{html.escape(S.plan.get('name', ''))}</title><style>body{{font-family:sans-serif;max-width:1200px;"
@@ -510,6 +551,8 @@ def write_html(S, head, figures, path):
              f"base <code>{html.escape(S.plan.get('base', ''))}</code>. {len(S.rows)} points, {ok} "
              f"finished successfully; run time of the points {total:.0f} s (one process each). "
              "Table: <a href='results.csv'>results.csv</a>; docs/sweep.md defines each column.</p>")
+    if note:
+        h.append(f"<p class='failed'>{html.escape(note)}</p>")
     bad = [r for r in S.rows if r["status"] != "ok"]
     if bad:
         h.append("<h2>Points that did not finish</h2><table><tr><th>point</th><th>status</th><th>message</th></tr>")
@@ -650,7 +693,10 @@ def main(argv):
         return 0
     head = S.write_csv(root / "results.csv")
     figures = draw_all(S, root / "figures")
-    write_html(S, head, figures, root / "report.html")
+    overlay, note = stability_overlay(S, root / "figures")
+    if note:
+        print(f"sweep_report: {note}", file=sys.stderr)
+    write_html(S, head, overlay + figures, root / "report.html", note)
     if not quiet:
         print(f"sweep_report: {len(S.rows)} rows in {root}/results.csv, {len(figures)} figures, "
               f"{root}/report.html", file=sys.stderr)

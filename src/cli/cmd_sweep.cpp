@@ -113,6 +113,21 @@ void check_collect_names(const runner::SweepPlan& plan, const std::string& pytho
         }
 }
 
+// Whether a command run with GRANSHEAR_CONFIG_CHECK accepted its configuration, and why not:
+// its error message without the "granshear: error: " prefix.
+bool config_checked(const runner::ProcessResult& r) {
+    return r.exit_code == 0 && r.output.find("granshear-config-check: ok") != std::string::npos;
+}
+
+std::string check_message(const runner::ProcessResult& r) {
+    if (r.exit_code == 0) return "the command did not check its configuration";
+    std::string msg = r.error.empty() ? r.output : r.error;
+    if (const auto p = msg.find("error: "); p != std::string::npos) msg = msg.substr(p + 7);
+    while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' '))
+        msg.pop_back();
+    return msg;
+}
+
 // Every point's configuration is read and validated by the command itself (with
 // GRANSHEAR_CONFIG_CHECK set it stops before writing anything, common.cpp) before any run
 // starts; a failure names the study, the axis and its value.  Every key the sweep sets must be
@@ -155,14 +170,8 @@ void check_points(const runner::SweepPlan& plan, int jobs) {
                                    pt.settings[key].dump());
             return fmt::format("study '{}'", pt.study);
         };
-        const auto ok_line = r.output.find("granshear-config-check: ok");
-        if (r.exit_code != 0 || ok_line == std::string::npos) {
-            std::string msg = r.error.empty() ? r.output : r.error;
-            const auto p = msg.find("error: ");
-            if (p != std::string::npos) msg = msg.substr(p + 7);
-            while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' '))
-                msg.pop_back();
-            if (r.exit_code == 0) msg = "the command did not check its configuration";
+        if (!config_checked(r)) {
+            std::string msg = check_message(r);
             // the message names the checked copy; say which point's configuration it is
             const std::string copy = (dir / fmt::format("{}.toml", i)).string();
             for (auto p = msg.find(copy); p != std::string::npos; p = msg.find(copy))
@@ -188,6 +197,47 @@ void check_points(const runner::SweepPlan& plan, int jobs) {
                     "command)",
                     spec.file.string(), blame(key), spec.command, key));
     }
+}
+
+// [collect.stability]: its configuration is checked by `granshear stability` as the points'
+// are, before any run starts.
+void check_stability_overlay(const runner::SweepPlan& plan) {
+    if (!plan.spec.collect.contains("stability")) return;
+    const auto& st = plan.spec.collect["stability"];
+    const auto config = st["config"].get<std::string>();
+    Args a = {"/proc/self/exe", "stability", config};
+    for (const auto& x : st["args"])
+        a.push_back(x.get<std::string>());
+    a.insert(a.end(), {"--out", "/tmp/granshear-sweep-check-never", "-q"});
+    const auto r = runner::run_captured(a, {"GRANSHEAR_CONFIG_CHECK=1"});
+    if (config_checked(r)) return;
+    throw InputError(fmt::format("{}: [collect.stability]: `granshear stability {}`: {}",
+                                 plan.spec.file.string(), config, check_message(r)));
+}
+
+// The collect step's stability stage ([collect.stability]): `granshear stability CONFIG ARGS
+// --out DIR/stability`, through the stage runner (reused while its configuration, arguments and
+// the binary are unchanged).  Returns false when it did not succeed (the report says so).
+bool run_stability_overlay(const fs::path& out, const json& sweep, bool quiet) {
+    const auto& st = sweep["collect"]["stability"];
+    std::vector<runner::Stage> stages(1);
+    auto& s = stages[0];
+    s.name = "stability";
+    s.command = "stability";
+    s.description = fmt::format("sweep '{}': the linear-stability map over study '{}'",
+                                sweep.value("name", ""), st.value("study", ""));
+    s.config = st["config"].get<std::string>();
+    for (const auto& x : st["args"])
+        s.args.push_back(x.get<std::string>());
+    runner::RunnerOptions ro;
+    ro.out = out;
+    ro.stage_root = out;
+    ro.jobs = 1;
+    ro.write_manifest = false;
+    if (!quiet)
+        ro.log = [](const std::string& l) { std::fprintf(stderr, "sweep: %s\n", l.c_str()); };
+    runner::StageRunner r(stages, ro);
+    return r.run() == 0;
 }
 
 // DIR holds a sweep (sweep.json) or nothing; anything else is refused without --force.
@@ -312,6 +362,10 @@ int collect(const fs::path& out, bool quiet, bool aggregate = true) {
         const auto [n, ok] = aggregate_manifest(out, sweep);
         if (!quiet) std::fprintf(stderr, "sweep: %zu of %zu points finished successfully\n", ok, n);
     }
+    if (sweep.contains("collect") && sweep["collect"].contains("stability") &&
+        !run_stability_overlay(out, sweep, quiet))
+        std::fprintf(stderr, "sweep: error: the stability map for the overlay failed (%s)\n",
+                     (out / "logs" / "stability.log").string().c_str());
     const int rc = run_report(out, quiet);
     if (rc != 0) return 1;
     if (!quiet)
@@ -394,6 +448,7 @@ int run_sweep(const SweepOptions& o) {
     // Everything is checked before anything is written or run.
     const auto t_check = std::chrono::steady_clock::now();
     check_points(plan, o.jobs);
+    check_stability_overlay(plan);
     const double check_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_check).count();
     const std::string python = o.no_collect && o.submit.empty() ? "" : find_python();
@@ -491,7 +546,9 @@ Registrar reg(
             "points get run.threads = 1 and run.checkpoint_interval = 0 unless SPEC sets them.  "
             "Collect writes DIR/results.csv (a row per point: parameters and scalar results), "
             "DIR/figures/ (heat maps over two axes, lines over one with the seed spread) and "
-            "DIR/report.html.  docs/sweep.md describes the format, Slurm and the outputs.");
+            "DIR/report.html; with [collect.stability] it runs `granshear stability` once "
+            "(DIR/stability/) and draws its L_c = Delta curves over the study's (area fraction, "
+            "e_bar) map.  docs/sweep.md describes the format, Slurm and the outputs.");
         return [o] { return run_sweep(*o); };
     });
 

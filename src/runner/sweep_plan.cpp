@@ -335,6 +335,58 @@ json to_json(const toml::node& v) {
     return value_text(v);
 }
 
+// [collect.stability]: the linear-stability boundaries drawn over a study's map of the area
+// fraction and the contact law's e_bar (and its friction, one panel per value).  The collect
+// step runs `granshear stability CONFIG ARGS` once; the study names its axes by their keys.
+static json read_stability_overlay(const toml::node& n, const SweepSpec& spec,
+                                   const SpecError& fail) {
+    const std::string where = "[collect.stability]";
+    if (!n.is_table()) fail(where, "must be a table (study, config, args)");
+    const auto& t = *n.as_table();
+    check_keys(t, where, {"study", "config", "args"}, fail);
+    const std::string study = get_string(t, "study", where, "", fail);
+    if (study.empty()) fail(where, "'study' (the study whose phase map it overlays) is required");
+    const auto st = std::find_if(spec.studies.begin(), spec.studies.end(),
+                                 [&](const SweepStudy& s) { return s.name == study; });
+    if (st == spec.studies.end()) fail(where, fmt::format("study '{}': no such study", study));
+    auto axis_of = [&](const std::string& key) -> std::string {
+        for (const auto& ax : st->axes)
+            if (ax.key == key) return ax.name;
+        return "";
+    };
+    json j;
+    j["study"] = study;
+    j["x"] = axis_of("system.area_fraction");
+    j["y"] = axis_of("contact.e_bar");
+    j["panel"] = axis_of("contact.mu");
+    for (const auto& [axis, key] :
+         {std::pair{"x", "system.area_fraction"}, std::pair{"y", "contact.e_bar"}})
+        if (j[axis].get<std::string>().empty())
+            fail(where, fmt::format("study '{}' has no axis over '{}' (the overlay maps the "
+                                    "area fraction against the contact law's e_bar)",
+                                    study, key));
+    const std::string config = get_string(t, "config", where, "", fail);
+    fs::path cfg = config.empty() ? spec.base
+                   : fs::path(config).is_absolute()
+                       ? fs::path(config)
+                       : (spec.file.parent_path() / config).lexically_normal();
+    if (!fs::is_regular_file(cfg))
+        fail(where, fmt::format("config '{}': no such file ({})", config, cfg.string()));
+    j["config"] = cfg.string();
+    json args = json::array();
+    if (t.contains("args")) {
+        for (const auto& a : get_strings(t, "args", where, fail)) {
+            if (a == "--out" || a == "-o" || a == "--force" || a == "-q" || a == "--quiet")
+                fail(where, fmt::format("args: '{}' is the sweep's", a));
+            args.push_back(a);
+        }
+    } else {
+        args = {"--quick", "--no-plot"};
+    }
+    j["args"] = args;
+    return j;
+}
+
 SweepSpec read_sweep_spec(const fs::path& file) {
     std::error_code ec;
     if (fs::is_directory(file, ec))
@@ -392,7 +444,7 @@ SweepSpec parse_sweep_spec(std::string_view text, const fs::path& file) {
     if (const auto* c = root.get("collect")) {
         if (!c->is_table()) fail("[collect]", "must be a table");
         const auto& ct = *c->as_table();
-        check_keys(ct, "[collect]", {"results", "figures", "cluster_times"}, fail);
+        check_keys(ct, "[collect]", {"results", "figures", "cluster_times", "stability"}, fail);
         spec.collect["results"] = get_strings(ct, "results", "[collect]", fail);
         spec.collect["figures"] = get_strings(ct, "figures", "[collect]", fail);
         if (const auto* n = ct.get("cluster_times")) {
@@ -446,6 +498,9 @@ SweepSpec parse_sweep_spec(std::string_view text, const fs::path& file) {
         st.seeds = sweep_seeds;
         spec.studies.push_back(std::move(st));
     }
+    if (const auto* c = root.get("collect"))
+        if (const auto* n = c->as_table()->get("stability"))
+            spec.collect["stability"] = read_stability_overlay(*n, spec, fail);
     return spec;
 }
 

@@ -2,7 +2,9 @@
 // before anything runs or is written; an axis over contact.e_bar works on configs/paper.toml and
 // the run directory says which key was used; a rerun reuses every point; a sweep of another
 // command (steady) gives its summary's numbers; a sweep killed midway and rerun reuses its
-// finished points (same hash, same files) and ends with the table of an uninterrupted run.
+// finished points (same hash, same files) and ends with the table of an uninterrupted run; a
+// [collect.stability] overlay runs `granshear stability` once, is drawn into the report and is
+// reused at the next collect.
 #include "sweep_test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -61,7 +63,22 @@ TEST(SweepCli, BadSpecExitsTwoNamingTheAxisAndValueBeforeAnyRun) {
              "[collect]\nresults = [\"t_clusterr\"]\n",
          {"[collect]", "unknown result 't_clusterr'"}},
         {"an unknown command", "[sweep]\nbase = \"" + paper + "\"\ncommand = \"demm\"\n", {"demm"}},
+        {"a stability overlay of no study",
+         with_axis("key = \"contact.mu\"\nvalues = [0]\n") +
+             "[collect.stability]\nstudy = \"nope\"\n",
+         {"[collect.stability]", "study 'nope': no such study"}},
+        {"a stability overlay of a study without the map's axes",
+         with_axis("key = \"contact.mu\"\nvalues = [0]\n") +
+             "[collect.stability]\nstudy = \"bad\"\n",
+         {"[collect.stability]", "no axis over 'system.area_fraction'"}},
+        {"a stability configuration the command refuses",
+         with_axis("key = \"system.area_fraction\"\nvalues = [0.121]\n[[axis]]\n"
+                   "key = \"contact.e_bar\"\nvalues = [0.8]\n") +
+             "[collect.stability]\nstudy = \"bad\"\nconfig = \"stab.toml\"\n",
+         {"[collect.stability]", "restitutionn"}},
     };
+    fs::create_directories(dir);
+    std::ofstream(dir / "stab.toml") << "[kinetic]\nrestitutionn = 0.8\n";
     for (const auto& c : cases) {
         const auto spec = write_spec(dir, "bad.toml", c.spec);
         const auto out = dir / "out";
@@ -295,6 +312,39 @@ TEST(SweepCli, SetOverridesEverySettingButNotAnAxis) {
     EXPECT_EQ(bad.code, 2) << bad.output;
     EXPECT_NE(bad.output.find("'contact.e_bar' is an axis"), std::string::npos) << bad.output;
     EXPECT_FALSE(fs::exists(dir / "never"));
+    fs::remove_all(dir);
+}
+
+// [collect.stability]: the collect step runs `granshear stability` once, draws the study's phase
+// map under its L_c = Delta curves into the report, and reuses the stability run next time.
+TEST(SweepCli, AStabilityOverlayIsDrawnIntoTheReportAndReusedAtTheNextCollect) {
+    const auto dir = fresh_temp_dir("sweep_overlay");
+    const auto spec = write_spec(
+        dir, "ov.toml",
+        dem_spec(2.0, "[0.8, 0.9]", "[1]",
+                 "[collect]\ncluster_times = [2.0]\n[collect.stability]\nstudy = \"tiny\"\n") +
+            "[[axis]]\nkey = \"system.area_fraction\"\nname = \"nu_bar\"\n"
+            "values = [0.1, 0.121]\n");
+    const auto out = dir / "out";
+    const auto r = run_cli("sweep " + spec.string() + " --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    const auto rec = read_json(out / "stability/stage.json");
+    EXPECT_EQ(rec["status"], "ok");
+    EXPECT_EQ(rec["command"], "stability") << rec.dump();
+    EXPECT_TRUE(fs::exists(out / "stability/stability_map.csv"));
+    const auto fig = out / "figures/tiny__stability_overlay.png";
+    ASSERT_TRUE(fs::exists(fig)) << r.output;
+    EXPECT_GT(fs::file_size(fig), 10000u);
+    EXPECT_NE(slurp(out / "report.html").find("alt='tiny__stability_overlay.png'"),
+              std::string::npos);
+    EXPECT_EQ(read_json(out / "sweep.json")["collect"]["stability"]["config"], paper_config());
+    // the next collect reuses the stability run: same hash, its map untouched
+    const auto t_map = fs::last_write_time(out / "stability/stability_map.csv");
+    const auto r2 = run_cli("sweep --collect " + out.string());
+    ASSERT_EQ(r2.code, 0) << r2.output;
+    EXPECT_NE(r2.output.find("reuse stability"), std::string::npos) << r2.output;
+    EXPECT_EQ(fs::last_write_time(out / "stability/stability_map.csv"), t_map);
+    EXPECT_EQ(read_json(out / "stability/stage.json")["hash"], rec["hash"]);
     fs::remove_all(dir);
 }
 
