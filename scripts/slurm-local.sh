@@ -95,9 +95,12 @@ SchedulerType=sched/backfill
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core
 ReturnToService=2
-# never purge finished jobs: sbatch --wait then polls every 2 s (it backs off to 32 s
-# when MinJobAge allows), and dependencies always find the array job
-MinJobAge=0
+# keep finished jobs' records briefly: sbatch --wait then polls every 2 s (it backs off to
+# 32 s when MinJobAge allows).  2 s is the least slurmctld accepts (22.05 raises 0, "never
+# purge", to 2 and logs an error); the collect job is submitted right after the array job,
+# so its dependency still finds it.
+MinJobAge=2
+MailProg=/bin/true
 $node State=UNKNOWN
 PartitionName=debug Nodes=localhost Default=YES MaxTime=INFINITE State=UP
 EOF
