@@ -226,6 +226,7 @@ class Sweep:
         for name, keys in self.axis_key.items():
             self.columns_axes += [name] if len(keys) == 1 else sorted(keys)
         self.has_seed = any(st.get("seeds") for st in self.plan.get("studies", []))
+        self.configs = {}  # stage -> the point's configuration, as row() read it
         self.rows = [self.row(p) for p in self.plan.get("points", [])]
 
     def column_key(self, col):
@@ -240,6 +241,7 @@ class Sweep:
             config = tomllib.loads((self.root / p["config"]).read_text())
         except (OSError, tomllib.TOMLDecodeError):
             config = {}
+        self.configs[p["stage"]] = config
         for col in self.columns_axes:
             v = dotted(config, self.column_key(col))
             row[col] = v if not isinstance(v, (dict, list)) else json.dumps(v)
@@ -501,11 +503,7 @@ def stability_overlay(S, figdir):
     for p, r in zip(S.plan.get("points", []), S.rows):
         if r["study"] != study:
             continue
-        try:
-            config = tomllib.loads((S.root / p["config"]).read_text())
-        except (OSError, tomllib.TOMLDecodeError):
-            config = {}
-        widths.add(number(dotted(config, "system.channel_width")))
+        widths.add(number(dotted(S.configs[p["stage"]], "system.channel_width")))
         rows.append({ov["x"]: r.get(ov["x"]), ov["y"]: r.get(ov["y"]),
                      **({ov["panel"]: r.get(ov["panel"])} if ov.get("panel") else {}),
                      "status": r["status"],

@@ -199,6 +199,14 @@ void check_points(const runner::SweepPlan& plan, int jobs) {
     }
 }
 
+// The arguments of the [collect.stability] run, as sweep.json holds them.
+Args stability_args(const json& overlay) {
+    Args a;
+    for (const auto& x : overlay["args"])
+        a.push_back(x.get<std::string>());
+    return a;
+}
+
 // [collect.stability]: its configuration is checked by `granshear stability` as the points'
 // are, before any run starts.
 void check_stability_overlay(const runner::SweepPlan& plan) {
@@ -206,8 +214,8 @@ void check_stability_overlay(const runner::SweepPlan& plan) {
     const auto& st = plan.spec.collect["stability"];
     const auto config = st["config"].get<std::string>();
     Args a = {"/proc/self/exe", "stability", config};
-    for (const auto& x : st["args"])
-        a.push_back(x.get<std::string>());
+    for (auto& x : stability_args(st))
+        a.push_back(std::move(x));
     a.insert(a.end(), {"--out", "/tmp/granshear-sweep-check-never", "-q"});
     const auto r = runner::run_captured(a, {"GRANSHEAR_CONFIG_CHECK=1"});
     if (config_checked(r)) return;
@@ -227,8 +235,7 @@ bool run_stability_overlay(const fs::path& out, const json& sweep, bool quiet) {
     s.description = fmt::format("sweep '{}': the linear-stability map over study '{}'",
                                 sweep.value("name", ""), st.value("study", ""));
     s.config = st["config"].get<std::string>();
-    for (const auto& x : st["args"])
-        s.args.push_back(x.get<std::string>());
+    s.args = stability_args(st);
     runner::RunnerOptions ro;
     ro.out = out;
     ro.stage_root = out;

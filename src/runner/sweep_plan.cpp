@@ -306,40 +306,10 @@ bool erase_dotted(toml::table& root, const std::string& key) {
     return t->erase(key.substr(dot == std::string::npos ? 0 : dot + 1)) > 0;
 }
 
-} // namespace
-
-std::string value_text(const toml::node& v) {
-    return to_json(v).dump();
-}
-
-std::string value_label(const toml::node& v) {
-    if (auto i = v.value_exact<std::int64_t>()) return std::to_string(*i);
-    if (auto d = v.value_exact<double>()) return fmt::format("{}", *d);
-    if (auto b = v.value_exact<bool>()) return *b ? "true" : "false";
-    if (auto s = v.value_exact<std::string>())
-        if (valid_name(*s) && s->size() <= 32) return *s;
-    return "h" + core::hash_hex(value_text(v)).substr(0, 8);
-}
-
-json to_json(const toml::node& v) {
-    if (auto i = v.value_exact<std::int64_t>()) return *i;
-    if (auto d = v.value_exact<double>()) return *d;
-    if (auto b = v.value_exact<bool>()) return *b;
-    if (auto s = v.value_exact<std::string>()) return *s;
-    if (const auto* a = v.as_array()) {
-        json out = json::array();
-        for (const auto& el : *a)
-            out.push_back(to_json(el));
-        return out;
-    }
-    return value_text(v);
-}
-
 // [collect.stability]: the linear-stability boundaries drawn over a study's map of the area
 // fraction and the contact law's e_bar (and its friction, one panel per value).  The collect
 // step runs `granshear stability CONFIG ARGS` once; the study names its axes by their keys.
-static json read_stability_overlay(const toml::node& n, const SweepSpec& spec,
-                                   const SpecError& fail) {
+json read_stability_overlay(const toml::node& n, const SweepSpec& spec, const SpecError& fail) {
     const std::string where = "[collect.stability]";
     if (!n.is_table()) fail(where, "must be a table (study, config, args)");
     const auto& t = *n.as_table();
@@ -385,6 +355,35 @@ static json read_stability_overlay(const toml::node& n, const SweepSpec& spec,
     }
     j["args"] = args;
     return j;
+}
+
+} // namespace
+
+std::string value_text(const toml::node& v) {
+    return to_json(v).dump();
+}
+
+std::string value_label(const toml::node& v) {
+    if (auto i = v.value_exact<std::int64_t>()) return std::to_string(*i);
+    if (auto d = v.value_exact<double>()) return fmt::format("{}", *d);
+    if (auto b = v.value_exact<bool>()) return *b ? "true" : "false";
+    if (auto s = v.value_exact<std::string>())
+        if (valid_name(*s) && s->size() <= 32) return *s;
+    return "h" + core::hash_hex(value_text(v)).substr(0, 8);
+}
+
+json to_json(const toml::node& v) {
+    if (auto i = v.value_exact<std::int64_t>()) return *i;
+    if (auto d = v.value_exact<double>()) return *d;
+    if (auto b = v.value_exact<bool>()) return *b;
+    if (auto s = v.value_exact<std::string>()) return *s;
+    if (const auto* a = v.as_array()) {
+        json out = json::array();
+        for (const auto& el : *a)
+            out.push_back(to_json(el));
+        return out;
+    }
+    return value_text(v);
 }
 
 SweepSpec read_sweep_spec(const fs::path& file) {
