@@ -259,6 +259,10 @@ class Sweep:
             wanted = self.collect.get("results") or []
             if wanted:
                 res = {k: v for k, v in res.items() if k in wanted or k in MACHINE_COLUMNS}
+            # a result named like a column of the point (an axis "e" and the summary's "e") is
+            # renamed "result:<name>", so that results.csv has no two columns of one name
+            fixed = set(self.columns_axes) | {"study", "point", "status", "seed", "replaced", "message"}
+            res = {("result:" + k if k in fixed else k): v for k, v in res.items()}
         for k in ("wall_seconds", "cpu_seconds"):  # of the run that made the outputs
             res["stage_" + k] = rec.get(k) if not rec.get("cached") else \
                 (rec.get("original") or {}).get(k, rec.get(k))

@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <set>
+#include <sstream>
 #include <thread>
 
 #include <fcntl.h>
@@ -178,6 +180,14 @@ TEST(SweepCli, ASweepOfTheSteadyTheoryCollectsItsSummary) {
     }
     EXPECT_EQ(rows[1].at("p"), "0.05");
     EXPECT_EQ(rows[1].at("e"), "0.85");
+    // the steady summary's own "e" is not a second column "e": it is renamed
+    std::string header;
+    std::getline(std::ifstream(out / "results.csv"), header);
+    std::istringstream head(header);
+    std::set<std::string> names;
+    for (std::string col; std::getline(head, col, ',');)
+        EXPECT_TRUE(names.insert(col).second) << "two columns named '" << col << "'";
+    EXPECT_EQ(rows[1].at("result:e"), "0.85");
     EXPECT_TRUE(fs::exists(out / "figures/st__nu_center__p_e.png")) << "heat map over two axes";
     // --collect alone redraws; on a directory that is not a sweep it stops with exit 2
     EXPECT_EQ(run_cli("sweep --collect " + out.string() + " -q").code, 0);
