@@ -32,6 +32,12 @@ find_package(tomlplusplus REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Boost REQUIRED)
 find_package(SUNDIALS REQUIRED)
+# MPI (OpenMPI from Debian): the DEM on several ranks (src/parallel, docs/mpi.md).  Without it
+# the build is the same minus `mpirun granshear dem` and the MPI tests.
+option(GRANSHEAR_MPI "build the domain decomposition over MPI where MPI is found" ON)
+if(GRANSHEAR_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
 
 # The Python module (src/python) links the same static libraries as the CLI, so they are
 # position-independent; -fno-semantic-interposition keeps the code of -fPIC as that of -fPIE

@@ -1,6 +1,6 @@
 # Each physics/library module is a directory with its own CMakeLists.txt defining a
 # static library granshear_<module>. The order matters only for dependencies: core first.
-set(GRANSHEAR_MODULES core dem kinetic steady hydro fields collide driver setup runner reproduce stability audit rheology)
+set(GRANSHEAR_MODULES core dem kinetic steady hydro fields collide driver setup runner reproduce stability audit rheology parallel)
 # Developers may leave modules out of a build directory (work in progress elsewhere).
 set(GRANSHEAR_SKIP_MODULES "" CACHE STRING "modules (and their tests, cli/cmd_<m>.cpp) to leave out")
 foreach(m ${GRANSHEAR_MODULES})

@@ -6,6 +6,9 @@
 #include "core/units.hpp"
 #include "driver/dem_run.hpp"
 #include "setup/dem_setup.hpp"
+#ifdef GRANSHEAR_HAVE_MPI
+#include "parallel/ranks.hpp"
+#endif
 
 #include <chrono>
 #include <csignal>
@@ -76,11 +79,67 @@ int run_dem(const DemOptions& o) {
                                      : checkpointed_dem_configuration(o.resume);
     const auto& params = dc.params;
     const fs::path out = o.resume.empty() ? fs::path(o.out) : fs::path(o.resume);
+#ifdef GRANSHEAR_HAVE_MPI
+    // Under mpirun / srun: the system decomposed over the ranks (docs/mpi.md, "Runs").  Every
+    // rank has read the configuration; rank 0 prepares the directory and drives the run.
+    std::unique_ptr<parallel::Session> session;
+    if (parallel::launched_by_mpi())
+        session = std::make_unique<parallel::Session>(nullptr, nullptr);
+    const bool root = !session || session->rank() == 0;
+    if (session && session->size() > 1) {
+        if (const auto problem = dem::decomposition_problem(params); !problem.empty())
+            throw InputError(
+                fmt::format("{} (this run has {} MPI ranks)", problem, session->size()));
+    }
+    std::unique_ptr<driver::DemRun> run;
+    if (session) {
+        std::string failure;
+        if (root) try {
+                run = open_dem_run(dc, out, !o.resume.empty(), o.force);
+            } catch (const std::exception& e) {
+                failure = e.what();
+            }
+        if (!session->agree(failure.empty())) {
+            if (root) throw InputError(failure);
+            return 2;
+        }
+    } else {
+        run = open_dem_run(dc, out, !o.resume.empty(), o.force);
+    }
+#else
+    const bool root = true;
     auto run = open_dem_run(dc, out, !o.resume.empty(), o.force);
+#endif
 
     g_stop_signal = 0;
     std::signal(SIGINT, on_stop_signal);
     std::signal(SIGTERM, on_stop_signal);
+#ifdef GRANSHEAR_HAVE_MPI
+    // Every rank restores the state rank 0 set up (placed, or resumed) and keeps its part.
+    std::unique_ptr<dem::Simulation> parts;
+    std::unique_ptr<parallel::Commander> commander;
+    if (session) {
+        const auto bytes =
+            session->broadcast(root ? run->simulation().checkpoint() : std::vector<std::uint8_t>{});
+        parts = std::make_unique<dem::Simulation>(dem::Simulation::from_checkpoint(params, bytes));
+        if (session->size() > 1) parts->distribute(session->world());
+        if (!root) { // (the others carry out rank 0's commands; its signals end the run)
+            parallel::serve(*session, *parts);
+            return 0;
+        }
+        commander = std::make_unique<parallel::Commander>(*session, *parts);
+        run->run_on_ranks({session->size(), [&](std::int64_t n) { commander->advance(n); },
+                           [&] { return commander->gather(); },
+                           [&] { commander->clear_max_overlap(); }});
+    }
+    struct Finish { // (rank 0 releases the others however the run ends)
+        parallel::Commander* c;
+        ~Finish() {
+            if (c) c->finish();
+        }
+    } finish_ranks{commander.get()};
+#endif
+    (void)root;
     const auto clock0 = std::chrono::steady_clock::now();
     auto last_progress = clock0;
     auto progress = [&](double t, double t_end) {

@@ -175,6 +175,14 @@ std::vector<std::uint8_t> Simulation::checkpoint() const {
     return core::frame_blob(kMagic, kCheckpointVersion, w.out);
 }
 
+std::vector<std::uint8_t> Simulation::gathered_checkpoint() const {
+    if (!decomposed()) return checkpoint();
+    Simulation full(params(), RestoreTag{});
+    const bool root = full.engine_ && engine_->decomposition_root();
+    engine_->gather_into(root ? full.engine_.get() : nullptr);
+    return root ? full.checkpoint() : std::vector<std::uint8_t>{};
+}
+
 Simulation Simulation::from_checkpoint(const DemParams& params,
                                        const std::vector<std::uint8_t>& bytes) {
     const auto payload = core::unframe_blob(kMagic, kCheckpointVersion, bytes, "checkpoint");

@@ -238,30 +238,9 @@ void Engine::finish_reset() {
 }
 
 void Engine::sum_pair_records(const std::vector<PairRecord>& records, double sums[8]) {
-    double pdn = sums[0], pdt = sums[1], pwt = sums[2], spring_n = sums[3], spring_t = sums[4];
-    double pb = sums[5], fresh = sums[6], vyy = sums[7];
-    for (const PairRecord& pr : records) {
-        if (pr.overlap > max_overlap_) {
-            max_overlap_ = pr.overlap;
-            max_overlap_particle_ = pr.i;
-        }
-        pdn += pr.power_normal;
-        pdt += pr.power_tangential;
-        pwt += pr.tangential_work_rate;
-        spring_n += pr.spring_normal;
-        spring_t += pr.spring_tangential;
-        pb += pr.boundary_power;
-        fresh += pr.fresh;
-        vyy += pr.virial_yy;
-    }
-    sums[0] = pdn;
-    sums[1] = pdt;
-    sums[2] = pwt;
-    sums[3] = spring_n;
-    sums[4] = spring_t;
-    sums[5] = pb;
-    sums[6] = fresh;
-    sums[7] = vyy;
+    fold_pair_records(
+        records, sums, max_overlap_, max_overlap_particle_, [](const PairRecord&) { return true; },
+        [](std::int32_t i) { return i; });
 }
 
 void Engine::add_pair_sums(const double sums[8]) {
@@ -309,12 +288,8 @@ void Engine::spatial_sort() {
     if (identity) return;
     // The contact history of touching pairs, in the new numbering.  The scalars (stretch,
     // c_t, F_n, F_t) do not change when the roles of i and j swap (docs/dem.md).
-    struct Carried {
-        std::int32_t a, b;
-        double stretch, ct_prev, fn, ft;
-    };
     if (!nl_.start.empty()) { // (empty at the first build: no history yet)
-        std::vector<Carried> carried;
+        std::vector<CarriedPair> carried;
         const std::size_t rows = nl_.row_pairs();
         auto carry = [&](std::int32_t i, std::size_t q) {
             if (!nl_.touching[q]) return;
@@ -327,31 +302,11 @@ void Engine::spatial_sort() {
                 carry(i, static_cast<std::size_t>(q));
         for (std::size_t e = 0; e < nl_.extra_i.size(); ++e) // (pairs of re-anchored disks)
             carry(nl_.extra_i[e], rows + e);
-        std::sort(carried.begin(), carried.end(), [](const Carried& u, const Carried& v) {
+        std::sort(carried.begin(), carried.end(), [](const CarriedPair& u, const CarriedPair& v) {
             return u.a != v.a ? u.a < v.a : u.b < v.b;
         });
         // Refilled in place (its buffers keep their capacity: no page faults at the build).
-        NeighborList& kept = nl_;
-        kept.start.assign(static_cast<std::size_t>(n) + 1, 0);
-        for (auto* v :
-             {&kept.shift_x, &kept.shift_y, &kept.stretch, &kept.ct_prev, &kept.fn, &kept.ft})
-            v->clear();
-        kept.j.clear();
-        kept.touching.clear();
-        kept.extra_i.clear();
-        for (const auto& c : carried) {
-            ++kept.start[c.a + 1];
-            kept.j.push_back(c.b);
-            kept.shift_x.push_back(0);
-            kept.shift_y.push_back(0);
-            kept.stretch.push_back(c.stretch);
-            kept.ct_prev.push_back(c.ct_prev);
-            kept.touching.push_back(1);
-            kept.fn.push_back(c.fn);
-            kept.ft.push_back(c.ft);
-        }
-        for (std::int32_t i = 0; i < n; ++i)
-            kept.start[i + 1] += kept.start[i];
+        nl_.assign_carried(carried, static_cast<std::size_t>(n));
     }
     permute_engine(perm);
     permute_into(id_, perm, sort_done_);

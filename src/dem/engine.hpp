@@ -17,8 +17,10 @@
 #include "dem/particles.hpp"
 #include "dem/polydisperse.hpp"
 #include "dem/state_access.hpp"
+#include "dem/transport.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -101,6 +103,10 @@ void permute_into(std::vector<T>& v, const std::vector<std::int32_t>& perm,
     }
 }
 
+// Why a system with these parameters cannot run on several ranks yet (empty: it can), naming
+// the key (docs/mpi.md, "Status").
+std::string decomposition_problem(const DemParams& p);
+
 class Engine {
   public:
     virtual ~Engine() = default;
@@ -166,6 +172,30 @@ class Engine {
     }
     std::string health_problem(double max_overlap) const;
 
+    // ---- domain decomposition over ranks (docs/mpi.md) ----
+    // Collective: every rank holds the same whole state (constructed or restored alike);
+    // afterwards each keeps the disks it owns (a contiguous range of the global slot order)
+    // and, as ghosts, the disks of the other ranks within reach of them, and advance() runs
+    // the one system across the ranks with the bits of one process.  Throws
+    // std::invalid_argument naming the key for what is not decomposed yet.
+    void distribute(Transport& t);
+    bool decomposed() const { return tr_ != nullptr; }
+    bool decomposition_root() const { return !tr_ || tr_->rank() == 0; }
+    // Collective: the whole state on rank 0 as one process holds it (`full`, a fresh engine
+    // of the same parameters; nullptr on the other ranks).
+    void gather_into(Engine* full) const;
+    // What the decomposition did so far (this rank; the test's evidence that disks and
+    // contacts crossed between ranks).
+    struct DecompositionCounts {
+        std::int64_t owned = 0, ghosts = 0;
+        std::int64_t migrated_in = 0;       // disks received from another rank at a sort
+        std::int64_t cross_touching = 0;    // touching pairs of an owned disk and a ghost, summed
+        std::int64_t seam_wraps = 0;        // owned disks wrapped across the y boundary
+        std::int64_t halo_doubles_sent = 0; // the per-step halo's volume
+        std::int64_t steps = 0;
+    };
+    DecompositionCounts decomposition_counts() const { return dc_.counts; }
+
   protected:
     explicit Engine(const DemParams& params);
 
@@ -200,6 +230,15 @@ class Engine {
                             double sums[8]);
     // The records' powers and energies added to sums, and the largest overlap, in order.
     void sum_pair_records(const std::vector<PairRecord>& records, double sums[8]);
+    // ... of the records keep(pr) says, the particle of the largest overlap as particle_of(i)
+    // (the decomposition: its owned pairs, the global slot).
+    template <class Keep, class ParticleOf>
+    static void fold_pair_records(const std::vector<PairRecord>& records, double sums[8],
+                                  double& max_overlap, std::int32_t& max_particle, Keep&& keep,
+                                  ParticleOf&& particle_of);
+    // The records' forces, torques and forced steps (no sums), in order.
+    template <class Access>
+    void apply_pair_forces(const Access& v, const std::vector<PairRecord>& records);
     // Adds the sums of apply_pair_records to this step's powers and spring energies.
     void add_pair_sums(const double sums[8]);
     // The wall pass (walls only) and the bookkeeping at the end of a force pass.
@@ -212,18 +251,20 @@ class Engine {
     template <class B>
     void end_force_pass(B& b, double kinetic_shear = 0, const double* momentum = nullptr);
     // sum c_x c_y (c = u - shear_rate y e_x) over the disks `list` (all: nullptr), in order.
+    // (first, start: the decomposition's owned range [first, count) and the running sum.)
     template <class Access>
     double kinetic_shear_sum(const LeesEdwardsBoundary& b, const Access& v, std::int32_t count,
-                             const std::int32_t* list = nullptr) const {
-        double sum = 0;
+                             const std::int32_t* list = nullptr, std::int32_t first = 0,
+                             double start = 0.0) const {
+        double sum = start;
         if (poly_) { // (m_i / m c_x c_y)
-            for (std::int32_t a = 0; a < count; ++a) {
+            for (std::int32_t a = first; a < count; ++a) {
                 const std::int32_t i = list ? list[a] : a;
                 sum += mass_w_[i] * ((v.vx(i) - b.shear_rate * v.y(i)) * v.vy(i));
             }
             return sum;
         }
-        for (std::int32_t a = 0; a < count; ++a) {
+        for (std::int32_t a = first; a < count; ++a) {
             const std::int32_t i = list ? list[a] : a;
             sum += (v.vx(i) - b.shear_rate * v.y(i)) * v.vy(i);
         }
@@ -317,6 +358,40 @@ class Engine {
     double max_overlap_ = 0;
     std::int32_t max_overlap_particle_ = -1;
     std::vector<std::uint8_t> sort_done_; // spatial_sort's in-place permutation (a byte a disk)
+
+    // ---- the domain decomposition (decomposed.cpp, docs/mpi.md) ----
+    // The local arrays hold the owned disks [lo, hi) and the ghosts, all in ascending global
+    // slot g: the ghosts of each other rank form one block, blocks in rank order.
+    Transport* tr_ = nullptr;
+    struct LocalSet {
+        std::vector<std::int64_t> g;                 // global slot of each local slot
+        std::int32_t lo = 0, hi = 0;                 // the owned range
+        std::vector<std::vector<std::int32_t>> send; // per rank: owned slots it holds as ghosts
+        std::vector<std::int32_t> recv_first, recv_count; // per rank: its block of ghosts
+        std::vector<std::vector<double>> send_buf, recv_buf;
+        // At a sort: the touching pairs received with the migrated disks, by old slot.
+        struct Pair {
+            std::int64_t a, b;
+            double stretch, ct_prev, fn, ft;
+        };
+        std::vector<Pair> pending;
+        std::vector<std::int64_t> g_old; // (at a sort: each owned disk's slot before it)
+        DecompositionCounts counts;
+    } dc_;
+    std::int32_t owned_lo() const { return tr_ ? dc_.lo : 0; }
+    std::int32_t owned_hi() const { return tr_ ? dc_.hi : static_cast<std::int32_t>(s_.size()); }
+    // After the integration: the ghosts brought to the owners' new state; whether any rank's
+    // disk left its skin.
+    bool dc_step_exchange(bool exceeded);
+    // At a rebuild, after the wrap: the global sort (migration) when due, then the ghosts
+    // chosen again and the histories carried to the new local slots.
+    void dc_relocal(bool sort_due);
+    void dc_migrate();
+    void dc_select_halo(bool after_sort);
+    // The force pass's order-sensitive sums folded across the ranks in global order:
+    // the pair sums, the largest overlap and (Lees-Edwards) sum c_x c_y.
+    void dc_fold_sums(double sums[8], double* kinetic_shear,
+                      const std::function<double(double)>& kinetic);
 };
 
 // ---- templates shared by the engines ----
@@ -395,8 +470,7 @@ PairRecord Engine::pair_record(const B& b, std::int32_t i, std::int32_t k, std::
 }
 
 template <class Access>
-void Engine::apply_pair_records(const Access& v, const std::vector<PairRecord>& records,
-                                double sums[8]) {
+void Engine::apply_pair_forces(const Access& v, const std::vector<PairRecord>& records) {
     const double inv_m = 1.0 / p_.system.mass, inv_i = 1.0 / p_.system.inertia;
     const std::int64_t step = step_;
     if (poly_) {
@@ -410,7 +484,6 @@ void Engine::apply_pair_records(const Access& v, const std::vector<PairRecord>& 
             v.alpha(pr.k) += pr.torque_k * inv_inertia_[pr.k];
             v.forced(pr.i) = v.forced(pr.k) = step;
         }
-        sum_pair_records(records, sums);
         return;
     }
     for (const PairRecord& pr : records) {
@@ -422,7 +495,44 @@ void Engine::apply_pair_records(const Access& v, const std::vector<PairRecord>& 
         v.alpha(pr.k) += pr.torque * inv_i;
         v.forced(pr.i) = v.forced(pr.k) = step;
     }
+}
+
+template <class Access>
+void Engine::apply_pair_records(const Access& v, const std::vector<PairRecord>& records,
+                                double sums[8]) {
+    apply_pair_forces(v, records);
     sum_pair_records(records, sums);
+}
+
+template <class Keep, class ParticleOf>
+void Engine::fold_pair_records(const std::vector<PairRecord>& records, double sums[8],
+                               double& max_overlap, std::int32_t& max_particle, Keep&& keep,
+                               ParticleOf&& particle_of) {
+    double pdn = sums[0], pdt = sums[1], pwt = sums[2], spring_n = sums[3], spring_t = sums[4];
+    double pb = sums[5], fresh = sums[6], vyy = sums[7];
+    for (const PairRecord& pr : records) {
+        if (!keep(pr)) continue;
+        if (pr.overlap > max_overlap) {
+            max_overlap = pr.overlap;
+            max_particle = particle_of(pr.i);
+        }
+        pdn += pr.power_normal;
+        pdt += pr.power_tangential;
+        pwt += pr.tangential_work_rate;
+        spring_n += pr.spring_normal;
+        spring_t += pr.spring_tangential;
+        pb += pr.boundary_power;
+        fresh += pr.fresh;
+        vyy += pr.virial_yy;
+    }
+    sums[0] = pdn;
+    sums[1] = pdt;
+    sums[2] = pwt;
+    sums[3] = spring_n;
+    sums[4] = spring_t;
+    sums[5] = pb;
+    sums[6] = fresh;
+    sums[7] = vyy;
 }
 
 template <class B, class Access, class Take>

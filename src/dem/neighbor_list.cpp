@@ -22,6 +22,28 @@ std::int32_t NeighborList::add_pair(std::int32_t i, std::int32_t k, double sx, d
     return pair;
 }
 
+void NeighborList::assign_carried(const std::vector<CarriedPair>& pairs, std::size_t n) {
+    start.assign(n + 1, 0);
+    for (auto* v : {&shift_x, &shift_y, &stretch, &ct_prev, &fn, &ft})
+        v->clear();
+    j.clear();
+    touching.clear();
+    extra_i.clear();
+    for (const auto& c : pairs) {
+        ++start[static_cast<std::size_t>(c.a) + 1];
+        j.push_back(c.b);
+        shift_x.push_back(0);
+        shift_y.push_back(0);
+        stretch.push_back(c.stretch);
+        ct_prev.push_back(c.ct_prev);
+        touching.push_back(1);
+        fn.push_back(c.fn);
+        ft.push_back(c.ft);
+    }
+    for (std::size_t i = 0; i < n; ++i)
+        start[i + 1] += start[i];
+}
+
 void NeighborList::bin(const std::vector<double>& x, const std::vector<double>& y, const Box& box,
                        double cutoff) {
     const auto n = static_cast<std::int32_t>(x.size());

@@ -10,6 +10,13 @@
 
 namespace gs::dem {
 
+// A touching pair's history, carried to a new numbering of the disks (a sort, a new local set
+// of a rank): the disks a < b and the scalars of the pair (the same when i and j swap).
+struct CarriedPair {
+    std::int32_t a, b;
+    double stretch, ct_prev, fn, ft;
+};
+
 struct NeighborList {
     // CSR: pairs of particle i are [start[i], start[i+1]).
     std::vector<std::int32_t> start;
@@ -30,6 +37,9 @@ struct NeighborList {
     std::size_t row_pairs() const {
         return start.empty() ? 0 : static_cast<std::size_t>(start.back());
     }
+    // The list replaced by the carried pairs alone (sorted by (a, b)) over n disks, for the
+    // next build() to take their history from; in place (the buffers keep their capacity).
+    void assign_carried(const std::vector<CarriedPair>& pairs, std::size_t n);
     // Appends the pair (i, k), i < k, with no history; returns its slot.
     std::int32_t add_pair(std::int32_t i, std::int32_t k, double sx, double sy);
     // The cells of the last build (or bin()).  Every particle within the cutoff of (x, y)

@@ -127,6 +127,22 @@ class Simulation {
     double max_overlap() const { return engine_->max_overlap(); }
     void clear_max_overlap() { engine_->clear_max_overlap(); }
 
+    // ---- domain decomposition (docs/mpi.md) ----
+    // Collective over the transport's ranks, each holding this same simulation (constructed
+    // or restored alike): from then on each rank keeps its own disks and their ghosts and
+    // advance() runs the one system across the ranks, with the bits of one process.  The
+    // accessors above then describe the rank's local disks; the whole state is
+    // gathered_checkpoint().  Throws std::invalid_argument naming the key of what does not
+    // run decomposed yet.
+    void distribute(Transport& t) { engine_->distribute(t); }
+    bool decomposed() const { return engine_->decomposed(); }
+    // Collective: the checkpoint one process would write at this step, on rank 0 (empty on
+    // the others); from_checkpoint() restores it on any number of ranks.
+    std::vector<std::uint8_t> gathered_checkpoint() const;
+    Engine::DecompositionCounts decomposition_counts() const {
+        return engine_->decomposition_counts();
+    }
+
   private:
     struct RestoreTag {};
     Simulation(const DemParams& params, RestoreTag);

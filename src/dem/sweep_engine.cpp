@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace gs::dem {
 
@@ -25,8 +26,11 @@ class SweepEngine final : public Engine {
                     // (the box at constant pressure: its height follows P_yy before the step)
                     if constexpr (B::sheared)
                         if (barostat_) rescale_height(b);
-                    const bool exceeded = gravity_ ? integrate<true>(b) : integrate<false>(b);
+                    bool exceeded = gravity_ ? integrate<true>(b) : integrate<false>(b);
                     ++step_;
+                    // (decomposed: the ghosts take their owners' new state; any rank's
+                    // disk beyond its skin rebuilds every rank)
+                    if (tr_) exceeded = dc_step_exchange(exceeded);
                     if (exceeded) rebuild(b);
                     compute_forces(b);
                 }
@@ -35,6 +39,9 @@ class SweepEngine final : public Engine {
     }
 
     void reset_history() override {
+        if (tr_)
+            throw std::logic_error("dem: reset_history() on a decomposed engine (restart it from "
+                                   "a checkpoint instead)");
         std::visit(
             [&](auto& b) {
                 reset_common();
@@ -115,6 +122,19 @@ class SweepEngine final : public Engine {
     void compute_forces(B& b) {
         begin_force_pass();
         pair_forces(b);
+        if (tr_) { // (decomposed: the sums folded across the ranks in global order)
+            double sums[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+            double kinetic_shear = 0;
+            if constexpr (B::sheared)
+                dc_fold_sums(sums, &kinetic_shear, [&](double start) {
+                    return kinetic_shear_sum(b, arrays(), owned_hi(), nullptr, owned_lo(), start);
+                });
+            else
+                dc_fold_sums(sums, nullptr, {});
+            add_pair_sums(sums);
+            end_force_pass(b, kinetic_shear);
+            return;
+        }
         boundary_forces(b, arrays(), [](std::int32_t) { return true; });
         double kinetic_shear = 0;
         if constexpr (B::sheared) {
@@ -176,7 +196,8 @@ template <bool Gravity, class B>
 bool SweepEngine::integrate(B& b) {
     const double dt = p_.dt;
     const Ab2 ab2(dt);
-    const auto n = static_cast<std::int32_t>(s_.size());
+    // (decomposed: the owned disks; the ghosts take their owners' state afterwards)
+    const std::int32_t i0 = owned_lo(), i1 = owned_hi();
     double* __restrict x = s_.x.data();
     double* __restrict y = s_.y.data();
     double* __restrict vx = s_.vx.data();
@@ -208,7 +229,7 @@ bool SweepEngine::integrate(B& b) {
     bool exceeded = B::sheared && half_skin <= 0;
     const double gx = gx_, gy = gy_;
 #pragma omp parallel for schedule(static) reduction(|| : exceeded) num_threads(threads_used_)
-    for (std::int32_t i = 0; i < n; ++i) {
+    for (std::int32_t i = i0; i < i1; ++i) {
         if (!Gravity && forced[i] < quiet_before) {
             x[i] += ab2.free_increment(vx[i]);
             y[i] += ab2.free_increment(vy[i]);
@@ -252,6 +273,9 @@ void SweepEngine::pair_forces_sized(const B& b) {
     if (static_cast<int>(thread_buffers_.size()) < nthreads)
         thread_buffers_.resize(static_cast<std::size_t>(nthreads));
     const ArraysAccess v = arrays();
+    // (Decomposed: the pairs of an owned disk; a ghost's row only for its owned partners,
+    // the rows of the ghosts after the owned range not at all.)
+    const std::int32_t lo = owned_lo(), hi = owned_hi();
 
     // Phase 1 (parallel over i, contiguous blocks): distance checks and the contact law.
     // Everything written here belongs to one pair; the forces go to per-thread records.
@@ -262,9 +286,12 @@ void SweepEngine::pair_forces_sized(const B& b) {
         rec.clear();
 #pragma omp for schedule(static)
         for (std::int32_t i = 0; i < n; ++i) {
+            if (i >= hi) continue;
+            const bool ghost_row = i < lo;
             const double xi = x[i], yi = y[i];
             for (std::int32_t q = start[i]; q < start[i + 1]; ++q) {
                 const std::int32_t k = nj[q];
+                if (ghost_row && (k < lo || k >= hi)) continue;
                 // Minimum image by branch (the same value as adding the stored image shift,
                 // without reading it: the distance loop is memory-bound).
                 double dx = xi - x[k];
@@ -288,6 +315,11 @@ void SweepEngine::pair_forces_sized(const B& b) {
     // Phase 2 (serial, few contacts): apply the forces in pair order.  The threads' blocks
     // are contiguous and ordered, so this order, and with it every sum, is the serial one:
     // results do not depend on the thread count.
+    if (tr_) { // (decomposed: the sums are folded across the ranks by compute_forces)
+        for (int t = 0; t < nthreads; ++t)
+            apply_pair_forces(v, thread_buffers_[static_cast<std::size_t>(t)].records);
+        return;
+    }
     double sums[8] = {0, 0, 0, 0, 0, 0, 0, 0};
     for (int t = 0; t < nthreads; ++t)
         apply_pair_records(v, thread_buffers_[static_cast<std::size_t>(t)].records, sums);
@@ -303,17 +335,34 @@ void SweepEngine::rebuild(B& b) {
         if (b.lid_moves()) box_.ly = b.list_height();
     for (std::size_t i = 0; i < n; ++i) {
         const auto ii = static_cast<std::int32_t>(i);
-        if constexpr (B::sheared) wrap_sheared(b, v, ii);
+        if constexpr (B::sheared) {
+            if (tr_ && ii >= dc_.lo && ii < dc_.hi && b.image_of(s_.y[i]) != 0)
+                ++dc_.counts.seam_wraps; // (decomposed: the evidence the seam was crossed)
+            wrap_sheared(b, v, ii);
+        }
         s_.x[i] = wrap(s_.x[i], box_.lx);
         if constexpr (B::periodic_y && !B::sheared) s_.y[i] = b.wrap_y(s_.y[i]);
     }
     // Sorted at the first build too: random insertion leaves neighbours far apart in memory.
-    if (static_cast<std::int64_t>(n) >= p_.neighbor.sort_min_particles &&
-        rebuilds_ % p_.neighbor.sort_interval == 0)
+    // (Decomposed: the sort is global, the disks migrate to the ranks of their rows; the ghosts
+    // are chosen again at every rebuild.)
+    const bool sort_due = p_.system.n_particles >= p_.neighbor.sort_min_particles &&
+                          rebuilds_ % p_.neighbor.sort_interval == 0;
+    if (tr_)
+        dc_relocal(sort_due);
+    else if (sort_due)
         spatial_sort();
     x_build_ = s_.x;
     y_build_ = s_.y;
     nl_.build(s_.x, s_.y, list_box(), cutoff_);
+    if (tr_) { // (the touching pairs across the ranks' boundaries, for the counts)
+        for (std::int32_t i = 0; i < static_cast<std::int32_t>(s_.size()); ++i)
+            for (std::int32_t q = nl_.start[i]; q < nl_.start[i + 1]; ++q) {
+                const std::int32_t k = nl_.j[q];
+                const bool oi = i >= dc_.lo && i < dc_.hi, ok = k >= dc_.lo && k < dc_.hi;
+                if (nl_.touching[q] && oi != ok) ++dc_.counts.cross_touching;
+            }
+    }
     if constexpr (B::kind == BoundaryKind::walls) {
         b.near.clear();
         const double reach = b.reach + p_.neighbor.skin;

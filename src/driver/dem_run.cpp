@@ -196,7 +196,12 @@ DemRun::Outcome DemRun::advance_to(std::int64_t target_step, const std::function
             if (is > step) target = std::min(target, is);
         }
         const auto a0 = Clock::now();
-        sim.advance(target - step);
+        if (ranks_.advance) { // (several ranks: the whole state gathered for the outputs)
+            ranks_.advance(target - step);
+            *sim_ = dem::Simulation::from_checkpoint(params_, ranks_.gather());
+        } else {
+            sim.advance(target - step);
+        }
         advance_seconds_ += std::chrono::duration<double>(Clock::now() - a0).count();
         const std::int64_t now = sim.step_count();
         if (observer_->sample_due(now)) observer_->sample(sim);
@@ -206,6 +211,7 @@ DemRun::Outcome DemRun::advance_to(std::int64_t target_step, const std::function
             problem_ = sim.health_problem(rc_.max_overlap);
             max_overlap_ = std::max(max_overlap_, sim.max_overlap());
             sim.clear_max_overlap();
+            if (ranks_.clear_max_overlap) ranks_.clear_max_overlap();
             if (!problem_.empty()) {
                 observer_->commit();
                 return Outcome::blew_up;
@@ -251,6 +257,7 @@ json DemRun::summary() const {
         static_cast<double>(sim.step_count()) * static_cast<double>(p.system.n_particles);
     j["ns_per_particle_step"] = ps > 0 ? 1e9 * advance_seconds_ / ps : 0.0;
     j["threads"] = p.threads;
+    j["ranks"] = ranks_.count; // (MPI ranks the system was decomposed over, docs/mpi.md)
     j["threads_used"] = sim.threads_used(); // 1 below run.parallel_min_particles
     j["free_flight"] = p.lazy_free_flight ? "lazy" : "sweep";
     // Fraction of the particle-steps integrated step by step (lazy); the rest were free.

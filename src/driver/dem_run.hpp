@@ -52,6 +52,17 @@ class DemRun {
     // After `finished`: the remaining files and summary.json; the checkpoint removed.
     void finish();
 
+    // A run on several ranks (docs/mpi.md, "Runs"): the system advances there (advance), and
+    // the simulation this driver observes and checkpoints is the whole state, gathered after
+    // each chunk: the files are those of one process.
+    struct Ranks {
+        int count = 1;
+        std::function<void(std::int64_t)> advance;
+        std::function<std::vector<std::uint8_t>()> gather;
+        std::function<void()> clear_max_overlap;
+    };
+    void run_on_ranks(Ranks r) { ranks_ = std::move(r); }
+
     const dem::Simulation& simulation() const { return *sim_; }
     dem::Simulation& simulation() { return *sim_; }
     const DemRunControl& control() const { return rc_; }
@@ -77,6 +88,7 @@ class DemRun {
     double advance_seconds_ = 0, wall_seconds_ = 0;
     double max_overlap_ = 0; // over the run
     std::string problem_;
+    Ranks ranks_;
 };
 
 } // namespace gs::driver

@@ -1,0 +1,132 @@
+// `mpirun -np R granshear dem CONFIG` (docs/mpi.md, "Runs"): the files of a run on R ranks are
+// those of one process, byte for byte (summary.json but its timings and rank count); what
+// cannot run decomposed yet is refused with exit 2 naming the key, writing nothing; SIGTERM ends
+// every rank with the checkpoint kept, and that checkpoint resumes on another rank count.
+#include "cli_runner.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+
+using namespace gs;
+namespace fs = std::filesystem;
+
+namespace {
+
+// (as root in CI containers; passive waits: the ranks share two cores)
+const char* kEnv = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+                   "OMP_WAIT_POLICY=passive OMPI_MCA_mpi_yield_when_idle=1";
+
+test::CliResult shell(const std::string& cmd) {
+    FILE* f = popen((cmd + " 2>&1").c_str(), "r");
+    std::string out;
+    char buf[4096];
+    while (f && fgets(buf, sizeof buf, f))
+        if (out.size() < 100000) out += buf;
+    const int status = f ? pclose(f) : -1;
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
+}
+
+std::string dem_cmd(int ranks, const std::string& args) {
+    const std::string bin = GRANSHEAR_BINARY;
+    if (ranks == 0) return bin + " dem " + args; // (one process, no mpirun)
+    return std::string(kEnv) + " mpirun -np " + std::to_string(ranks) +
+           " --oversubscribe --bind-to none " + bin + " dem " + args;
+}
+
+// A sheared (or resting) box on the sweep engine, sorted at every 16th rebuild from the start
+// so that disks migrate between ranks.
+std::string box_args(const std::string& config, double t_end) {
+    return std::string(GRANSHEAR_SOURCE_DIR) + "/configs/" + config +
+           " --set run.free_flight=\\\"sweep\\\" --set run.t_end=" + std::to_string(t_end) +
+           " --set neighbor.sort_min_particles=0 --set contact.tangential=true -q";
+}
+
+std::string read(const fs::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    std::stringstream s;
+    s << f.rdbuf();
+    return s.str();
+}
+
+// Every file of the two runs the same, summary.json but its timings and rank count.
+void expect_same_files(const fs::path& a, const fs::path& b) {
+    std::size_t files = 0;
+    for (const auto& e : fs::recursive_directory_iterator(a)) {
+        if (!e.is_regular_file()) continue;
+        const auto rel = fs::relative(e.path(), a);
+        ASSERT_TRUE(fs::exists(b / rel)) << rel;
+        if (rel == "summary.json") {
+            auto ja = nlohmann::json::parse(read(a / rel)),
+                 jb = nlohmann::json::parse(read(b / rel));
+            for (const char* k :
+                 {"wall_seconds", "advance_seconds", "ns_per_particle_step", "ranks"}) {
+                ja.erase(k);
+                jb.erase(k);
+            }
+            EXPECT_EQ(ja, jb) << "summary.json";
+        } else {
+            EXPECT_TRUE(read(a / rel) == read(b / rel)) << rel << " differs";
+        }
+        ++files;
+    }
+    EXPECT_GE(files, 6u); // (energy, box, contacts, snapshots, config, summary)
+    EXPECT_TRUE(fs::exists(a / "energy.csv") && fs::exists(a / "snapshots"));
+}
+
+} // namespace
+
+TEST(MpirunDem, TheFilesOfTwoAndFourRanksAreThoseOfOneProcess) {
+    const auto dir = test::fresh_temp_dir("mpirun_files");
+    for (const std::string config : {"usf.toml", "hcs.toml"}) {
+        const double t_end = config == "usf.toml" ? 4.0 : 2.0;
+        const auto one = dir / (config + "-1");
+        ASSERT_EQ(shell(dem_cmd(0, box_args(config, t_end) + " --out " + one.string())).code, 0);
+        for (int ranks : {2, 4}) {
+            const auto many = dir / (config + "-" + std::to_string(ranks));
+            const auto r =
+                shell(dem_cmd(ranks, box_args(config, t_end) + " --out " + many.string()));
+            ASSERT_EQ(r.code, 0) << r.output;
+            expect_same_files(one, many);
+            EXPECT_EQ(nlohmann::json::parse(read(many / "summary.json"))["ranks"], ranks);
+        }
+    }
+}
+
+TEST(MpirunDem, WhatDoesNotRunOnRanksYetIsRefusedNamingTheKeyAndWritesNothing) {
+    const auto dir = test::fresh_temp_dir("mpirun_refused");
+    const auto out = dir / "channel";
+    const auto r = shell(dem_cmd(2, test::paper_config() + " --out " + out.string() + " -q"));
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("system.boundary"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(MpirunDem, SigtermEndsEveryRankWithACheckpointThatResumesOnAnotherRankCount) {
+    const auto dir = test::fresh_temp_dir("mpirun_sigterm");
+    const auto one = dir / "one", cut = dir / "cut";
+    const std::string args = box_args("usf.toml", 60.0);
+    ASSERT_EQ(shell(dem_cmd(0, args + " --out " + one.string())).code, 0);
+    // Three ranks, stopped by SIGTERM to mpirun (which hands it to the ranks) after a while.
+    const auto pid_file = dir / "pid";
+    const std::string start = "( " + dem_cmd(3, args + " --out " + cut.string()) + " > " +
+                              (dir / "log").string() + " 2>&1 & echo $! > " + pid_file.string() +
+                              "; wait )";
+    std::thread runner([&] { shell(start); });
+    std::this_thread::sleep_for(std::chrono::seconds(3));
+    shell("kill -TERM $(cat " + pid_file.string() + ")");
+    runner.join();
+    EXPECT_NE(read(dir / "log").find("interrupted at t ="), std::string::npos) << read(dir / "log");
+    ASSERT_TRUE(fs::exists(cut / "checkpoint.bin")) << read(dir / "log");
+    const auto r = shell(dem_cmd(2, "--resume " + cut.string() + " -q"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    expect_same_files(one, cut);
+}
