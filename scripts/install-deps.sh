@@ -7,7 +7,8 @@
 # main: what `scripts/main.sh` needs to build the binary and the Python module and to run
 #   `granshear reproduce` (compilers and libraries, numpy and matplotlib for the figures, ffmpeg
 #   for the paper run's movie; GoogleTest and Google Benchmark because the CMake configuration
-#   of the one build directory looks for them).
+#   of the one build directory looks for them; OpenMPI, so that `mpirun granshear dem` runs one
+#   system on several ranks, docs/mpi.md).
 # all: main and what the tests, fuzzing and the validate tier need besides: python3-pytest (the
 #   module's tests); python3-vtk9 and python3-ase (the tests read the ParaView (.vtu/.pvd) and
 #   OVITO (extended XYZ) snapshots with VTK's and ASE's own readers); chromium (the report's
@@ -26,6 +27,7 @@ main_packages=(
   python3 python3-numpy python3-matplotlib
   python3-dev pybind11-dev python3-pybind11
   ffmpeg
+  libopenmpi-dev openmpi-bin
 )
 test_packages=(
   python3-pytest python3-vtk9 python3-ase chromium

@@ -130,7 +130,8 @@ int run_dem(const DemOptions& o) {
         commander = std::make_unique<parallel::Commander>(*session, *parts);
         run->run_on_ranks({session->size(), [&](std::int64_t n) { commander->advance(n); },
                            [&] { return commander->gather(); },
-                           [&] { commander->clear_max_overlap(); }});
+                           [&] { commander->clear_max_overlap(); },
+                           [&] { commander->take_wall_sums(); }});
     }
     struct Finish { // (rank 0 releases the others however the run ends)
         parallel::Commander* c;

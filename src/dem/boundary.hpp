@@ -148,12 +148,13 @@ class WallsBoundary {
     // force on each row and the power each row gives the gas, the sums of the rates.
     // take(i) says whether particle i is evaluated (the lazy engine wakes a free disk within
     // reach of a row there, and skips the others).  Contacts in particle order, rows in order:
-    // the same sums for any engine.
+    // the same sums for any engine.  reset = false: the rows' forces and the pass sums go on
+    // from the values they hold (the decomposition's fold across ranks, docs/mpi.md).
     template <class Access, class Take>
     void contact_pass(const Access& v, const ContactParams& cp, double radius, double inv_m,
                       double inv_i, double dt, std::int64_t step, Take&& take, ContactSums& sums,
                       double wall_power[2], double& max_overlap, std::int32_t& max_particle,
-                      const PolySizes& sizes);
+                      const PolySizes& sizes, bool reset = true);
 
     Wall rows[2];
     int disk_count = 0;
@@ -256,13 +257,16 @@ void WallsBoundary::contact_pass(const Access& v, const ContactParams& cp, doubl
                                  double inv_m, double inv_i, double dt, std::int64_t step,
                                  Take&& take, ContactSums& sums, double wall_power[2],
                                  double& max_overlap, std::int32_t& max_particle,
-                                 const PolySizes& sizes) {
+                                 const PolySizes& sizes, bool reset) {
     const double reach2_all = reach * reach;
     const int nw = disk_count;
-    for (auto& w : rows)
-        w.force_x = w.force_y = 0;
-    for (int side = 0; side < 2; ++side)
-        pass_damping_normal[side] = pass_damping_tangential[side] = pass_tangential_work[side] = 0;
+    if (reset) {
+        for (auto& w : rows)
+            w.force_x = w.force_y = 0;
+        for (int side = 0; side < 2; ++side)
+            pass_damping_normal[side] = pass_damping_tangential[side] = pass_tangential_work[side] =
+                0;
+    }
     contacts_next.clear();
     std::size_t old = 0;
     for (const std::int32_t i : near) {

@@ -1,6 +1,7 @@
 // The domain decomposition of the DEM over ranks (docs/mpi.md), for the sweep engine in the
-// periodic and the Lees-Edwards box.  What it keeps: the bits of one process, for every rank
-// and thread count.  How (docs/mpi.md, "Bits that do not depend on the rank count"):
+// three boundaries (the channel's walls, the periodic and the Lees-Edwards box).  What it keeps:
+// the bits of one process, for every rank and thread count.  How (docs/mpi.md, "Bits that do not
+// depend on the rank count"):
 //  - every disk has its global slot g, the index one process would store it at; a rank owns a
 //    contiguous range of g and holds its ghosts beside them, all in ascending g, so that its
 //    neighbour list's rows, and the order in which a disk's pair forces are added, are the
@@ -100,10 +101,7 @@ std::vector<T> subset(const std::vector<T>& v, const std::vector<std::int64_t>& 
 } // namespace
 
 std::string decomposition_problem(const DemParams& p) {
-    // What is decomposed so far (docs/mpi.md, "Status"): the sweep engine in the two boxes.
-    if (p.system.boundary == BoundaryKind::walls)
-        return "system.boundary = \"walls\": the channel does not run on several ranks yet (the "
-               "periodic and the Lees-Edwards box do); run it on one rank";
+    // What is decomposed so far (docs/mpi.md, "Status"): the sweep engine, every boundary.
     if (p.lazy_free_flight)
         return "run.free_flight = \"lazy\": the lazy engine does not run on several ranks yet; "
                "use run.free_flight = \"sweep\" or one rank";
@@ -191,6 +189,22 @@ void Engine::distribute(Transport& t) {
         nl.start[a + 1] = static_cast<std::int32_t>(nl.j.size());
     }
     nl_ = std::move(nl);
+    if (auto* w = std::get_if<WallsBoundary>(&boundary_)) {
+        // (the rows' contacts and the disks near them: the owned ones, in local slots)
+        const std::int64_t per = 2 * std::int64_t{w->disk_count};
+        std::vector<std::int32_t> near;
+        for (const std::int32_t d : w->near)
+            if (owner(d) == me) near.push_back(local[static_cast<std::size_t>(d)]);
+        w->near = std::move(near);
+        std::vector<WallContact> contacts;
+        for (WallContact c : w->contacts) {
+            const std::int64_t d = c.key / per;
+            if (owner(d) != me) continue;
+            c.key = local[static_cast<std::size_t>(d)] * per + c.key % per;
+            contacts.push_back(c);
+        }
+        w->contacts = std::move(contacts);
+    }
     for (auto* v : state_arrays(s_))
         *v = subset(*v, keep);
     x_build_ = subset(x_build_, keep);
@@ -306,6 +320,18 @@ void Engine::dc_migrate() {
             if (dk != di) put(psend[static_cast<std::size_t>(dk)], pr);
         }
     tr_->exchange(psend, precv);
+    // The rows' contacts go with their disks (keyed by the old slot meanwhile).
+    auto* walls = std::get_if<WallsBoundary>(&boundary_);
+    const std::int64_t per = walls ? 2 * std::int64_t{walls->disk_count} : 1;
+    std::vector<std::vector<std::uint8_t>> wsend(static_cast<std::size_t>(ranks)), wrecv;
+    if (walls) {
+        for (WallContact c : walls->contacts) {
+            const auto i = static_cast<std::int32_t>(c.key / per);
+            c.key = dc_.g[static_cast<std::size_t>(i)] * per + c.key % per;
+            put(wsend[static_cast<std::size_t>(dest(i))], c);
+        }
+        tr_->exchange(wsend, wrecv);
+    }
     // The received disks in old global order (the senders' ranges ascend with their rank),
     // then a stable counting sort by cell: the serial sort's (cell, old slot) order.
     std::vector<MigratingDisk> got;
@@ -337,6 +363,27 @@ void Engine::dc_migrate() {
     }
     dc_.lo = 0;
     dc_.hi = static_cast<std::int32_t>(n_own);
+    if (walls) { // (the contacts' keys in the new local slots, in key order)
+        std::vector<std::pair<std::int64_t, std::int32_t>> by_old(got.size());
+        for (std::size_t a = 0; a < got.size(); ++a)
+            by_old[a] = {got[a].g, static_cast<std::int32_t>(a)};
+        std::sort(by_old.begin(), by_old.end());
+        walls->contacts.clear();
+        for (const auto& b : wrecv) {
+            const std::uint8_t* p = b.data();
+            for (std::size_t c = 0; c < b.size() / sizeof(WallContact); ++c) {
+                auto wc = take<WallContact>(p);
+                const auto it =
+                    std::lower_bound(by_old.begin(), by_old.end(),
+                                     std::pair<std::int64_t, std::int32_t>{wc.key / per, -1});
+                wc.key = it->second * per + wc.key % per;
+                walls->contacts.push_back(wc);
+            }
+        }
+        std::sort(walls->contacts.begin(), walls->contacts.end(),
+                  [](const WallContact& u, const WallContact& v) { return u.key < v.key; });
+        walls->near.clear(); // (built again after the halo)
+    }
     dc_.pending.clear();
     for (const auto& b : precv) {
         const std::uint8_t* p = b.data();
@@ -471,6 +518,13 @@ void Engine::dc_select_halo(bool after_sort) {
     });
     nl_.assign_carried(pairs, total);
     const std::int32_t shift = new_lo - dc_.lo; // (an owned disk's new local slot)
+    if (auto* w = std::get_if<WallsBoundary>(&boundary_)) {
+        const std::int64_t per = 2 * std::int64_t{w->disk_count};
+        for (auto& c : w->contacts)
+            c.key += shift * per;
+        for (auto& i : w->near)
+            i += shift;
+    }
     dc_.send.assign(static_cast<std::size_t>(ranks), {});
     for (int s = 0; s < ranks; ++s)
         for (const std::int32_t i : send_list[static_cast<std::size_t>(s)])
@@ -487,10 +541,13 @@ void Engine::dc_select_halo(bool after_sort) {
 }
 
 void Engine::dc_fold_sums(double sums[8], double* kinetic_shear,
-                          const std::function<double(double)>& kinetic) {
-    std::vector<double> run(11, 0.0);
-    run[8] = max_overlap_;
-    run[9] = max_overlap_particle_;
+                          const std::function<double(double)>& kinetic,
+                          const std::function<void(double*)>& wall, double* wall_out) {
+    // [0, 8) the pair sums, 8-9 the largest overlap of the pairs and its disk, 10 sum c_x c_y,
+    // then the walls' running values (their largest overlap from the one before the pass).
+    std::vector<double> run(11 + kDcWallSums, 0.0);
+    run[8] = run[11 + 17] = max_overlap_;
+    run[9] = run[11 + 18] = max_overlap_particle_;
     const std::int32_t lo = dc_.lo, hi = dc_.hi;
     const int nthreads = threads_used_;
     tr_->chain(run, [&](std::vector<double>& r) {
@@ -509,11 +566,34 @@ void Engine::dc_fold_sums(double sums[8], double* kinetic_shear,
         r[8] = mo;
         r[9] = mp;
         if (kinetic) r[10] = kinetic(r[10]);
+        if (wall) wall(r.data() + 11);
     });
     std::copy(run.begin(), run.begin() + 8, sums);
-    max_overlap_ = run[8];
-    max_overlap_particle_ = static_cast<std::int32_t>(run[9]);
+    // One process runs the walls' pass after every pair: its largest overlap replaces the
+    // pairs' only when larger (the first disk of the largest wall overlap then).
+    const bool wall_larger = wall && run[11 + 17] > run[8];
+    max_overlap_ = wall_larger ? run[11 + 17] : run[8];
+    max_overlap_particle_ = static_cast<std::int32_t>(wall_larger ? run[11 + 18] : run[9]);
     if (kinetic_shear) *kinetic_shear = run[10];
+    if (wall_out) std::copy(run.begin() + 11, run.end(), wall_out);
+}
+
+void Engine::dc_apply_wall(WallsBoundary& b, const double* r) {
+    // (as boundary_forces after the pass)
+    power_now_[0] += r[0];
+    power_now_[1] += r[1];
+    power_now_[2] += r[2];
+    spring_normal_ += r[3];
+    spring_tangential_ += r[4];
+    wall_power_now_[0] = r[5];
+    wall_power_now_[1] = r[6];
+    for (int s = 0; s < 2; ++s) {
+        b.rows[s].force_x = r[7 + 2 * s];
+        b.rows[s].force_y = r[8 + 2 * s];
+        b.pass_damping_normal[s] = r[11 + s];
+        b.pass_damping_tangential[s] = r[13 + s];
+        b.pass_tangential_work[s] = r[15 + s];
+    }
 }
 
 void Engine::gather_into(Engine* full) const {
@@ -539,6 +619,18 @@ void Engine::gather_into(Engine* full) const {
             put(mine, nl_.ft[q]);
         }
     }
+    const auto* walls = std::get_if<WallsBoundary>(&boundary_);
+    const std::int64_t per = walls ? 2 * std::int64_t{walls->disk_count} : 1;
+    if (walls) { // (the disks near a row and the rows' contacts, by global slot)
+        put(mine, static_cast<std::int64_t>(walls->near.size()));
+        for (const std::int32_t i : walls->near)
+            put(mine, static_cast<std::int32_t>(dc_.g[static_cast<std::size_t>(i)]));
+        put(mine, static_cast<std::int64_t>(walls->contacts.size()));
+        for (WallContact c : walls->contacts) {
+            c.key = dc_.g[static_cast<std::size_t>(c.key / per)] * per + c.key % per;
+            put(mine, c);
+        }
+    }
     std::vector<std::vector<std::uint8_t>> all;
     tr_->gather(mine, all);
     if (tr_->rank() != 0) return;
@@ -553,6 +645,10 @@ void Engine::gather_into(Engine* full) const {
     f.nl_ = NeighborList{};
     f.nl_.start.assign(n + 1, 0);
     const auto arrays = state_arrays(f.s_);
+    struct {
+        std::vector<std::int32_t> near;
+        std::vector<WallContact> contacts;
+    } wall_parts;
     std::size_t at = 0;
     for (const auto& b : all) {
         const std::uint8_t* p = b.data();
@@ -577,11 +673,24 @@ void Engine::gather_into(Engine* full) const {
             }
             f.nl_.start[at + 1] = static_cast<std::int32_t>(f.nl_.j.size());
         }
+        if (walls) {
+            auto& fw = wall_parts;
+            const auto nn = take<std::int64_t>(p);
+            for (std::int64_t c = 0; c < nn; ++c)
+                fw.near.push_back(take<std::int32_t>(p));
+            const auto nc = take<std::int64_t>(p);
+            for (std::int64_t c = 0; c < nc; ++c)
+                fw.contacts.push_back(take<WallContact>(p));
+        }
     }
     if (at != n) throw std::logic_error("dem: gather_into() collected a wrong number of disks");
     f.assign_sizes();
     f.box_ = box_;
     f.boundary_ = boundary_;
+    if (auto* fw = std::get_if<WallsBoundary>(&f.boundary_)) {
+        fw->near = std::move(wall_parts.near);
+        fw->contacts = std::move(wall_parts.contacts);
+    }
     f.step_ = step_;
     f.rebuilds_ = rebuilds_;
     f.build_step_ = build_step_;

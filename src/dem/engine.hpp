@@ -390,8 +390,17 @@ class Engine {
     void dc_select_halo(bool after_sort);
     // The force pass's order-sensitive sums folded across the ranks in global order:
     // the pair sums, the largest overlap and (Lees-Edwards) sum c_x c_y.
+    // The walls: their pass over this rank's disks near a row, from the running values
+    // (wall(r): kDcWallSums doubles, dc_wall_pass), the totals into wall_out.
     void dc_fold_sums(double sums[8], double* kinetic_shear,
-                      const std::function<double(double)>& kinetic);
+                      const std::function<double(double)>& kinetic,
+                      const std::function<void(double*)>& wall, double* wall_out);
+    // The running values of the walls' pass: the contact sums (5), each row's power (2), the
+    // rows' forces (4), the pass sums of each row (6), the largest overlap and its disk (2).
+    static constexpr int kDcWallSums = 19;
+    template <class Access>
+    void dc_wall_pass(WallsBoundary& b, const Access& v, double* r);
+    void dc_apply_wall(WallsBoundary& b, const double* r);
 };
 
 // ---- templates shared by the engines ----
@@ -549,6 +558,42 @@ void Engine::boundary_forces(B& b, const Access& v, Take&& take) {
         power_now_[2] += sums.tangential_work;
         spring_normal_ += sums.spring_normal;
         spring_tangential_ += sums.spring_tangential;
+    }
+}
+
+template <class Access>
+void Engine::dc_wall_pass(WallsBoundary& b, const Access& v, double* r) {
+    ContactSums cs{r[0], r[1], r[2], r[3], r[4]};
+    double wp[2] = {r[5], r[6]};
+    for (int s = 0; s < 2; ++s) {
+        b.rows[s].force_x = r[7 + 2 * s];
+        b.rows[s].force_y = r[8 + 2 * s];
+        b.pass_damping_normal[s] = r[11 + s];
+        b.pass_damping_tangential[s] = r[13 + s];
+        b.pass_tangential_work[s] = r[15 + s];
+    }
+    double mo = r[17];
+    std::int32_t mp = -1;
+    const PolySizes sizes{poly_ ? diam_.data() : nullptr, mass_w_.data(), inv_mass_.data(),
+                          inv_inertia_.data()};
+    b.contact_pass(
+        v, p_.contact, 0.5 * p_.system.diameter, 1.0 / p_.system.mass, 1.0 / p_.system.inertia,
+        p_.dt, step_, [](std::int32_t) { return true; }, cs, wp, mo, mp, sizes, false);
+    const double out[5] = {cs.power_normal, cs.power_tangential, cs.tangential_work,
+                           cs.spring_normal, cs.spring_tangential};
+    std::copy(out, out + 5, r);
+    r[5] = wp[0];
+    r[6] = wp[1];
+    for (int s = 0; s < 2; ++s) {
+        r[7 + 2 * s] = b.rows[s].force_x;
+        r[8 + 2 * s] = b.rows[s].force_y;
+        r[11 + s] = b.pass_damping_normal[s];
+        r[13 + s] = b.pass_damping_tangential[s];
+        r[15 + s] = b.pass_tangential_work[s];
+    }
+    if (mo > r[17]) { // (the disk of the largest overlap: its global slot)
+        r[17] = mo;
+        r[18] = static_cast<double>(dc_.g[static_cast<std::size_t>(mp)]);
     }
 }
 

@@ -66,6 +66,8 @@ class Simulation {
     double wall_disk_spacing() const { return walls_or_null() ? walls().disk_spacing : 0.0; }
     const std::vector<WallContact>& wall_contacts() const;
     WallSums take_wall_sums() { return engine_->take_wall_sums(); }
+    // The steps summed in the wall sums not taken yet (0 without walls).
+    std::int64_t wall_sum_steps() const { return walls_or_null() ? walls().sums.steps : 0; }
     // Lees-Edwards: the shear rate and the current offset of the image above (in [0, L_x)).
     double shear_rate() const { return params().system.shear_rate; }
     double image_offset() const;

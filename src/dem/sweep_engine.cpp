@@ -125,13 +125,25 @@ class SweepEngine final : public Engine {
         if (tr_) { // (decomposed: the sums folded across the ranks in global order)
             double sums[8] = {0, 0, 0, 0, 0, 0, 0, 0};
             double kinetic_shear = 0;
-            if constexpr (B::sheared)
-                dc_fold_sums(sums, &kinetic_shear, [&](double start) {
-                    return kinetic_shear_sum(b, arrays(), owned_hi(), nullptr, owned_lo(), start);
-                });
-            else
-                dc_fold_sums(sums, nullptr, {});
-            add_pair_sums(sums);
+            if constexpr (B::sheared) {
+                dc_fold_sums(
+                    sums, &kinetic_shear,
+                    [&](double start) {
+                        return kinetic_shear_sum(b, arrays(), owned_hi(), nullptr, owned_lo(),
+                                                 start);
+                    },
+                    {}, nullptr);
+                add_pair_sums(sums);
+            } else if constexpr (B::kind == BoundaryKind::walls) {
+                double wall[kDcWallSums];
+                dc_fold_sums(
+                    sums, nullptr, {}, [&](double* r) { dc_wall_pass(b, arrays(), r); }, wall);
+                add_pair_sums(sums);
+                dc_apply_wall(b, wall);
+            } else {
+                dc_fold_sums(sums, nullptr, {}, {}, nullptr);
+                add_pair_sums(sums);
+            }
             end_force_pass(b, kinetic_shear);
             return;
         }
@@ -366,14 +378,17 @@ void SweepEngine::rebuild(B& b) {
     if constexpr (B::kind == BoundaryKind::walls) {
         b.near.clear();
         const double reach = b.reach + p_.neighbor.skin;
+        // (decomposed: the owned disks; the ghosts' wall forces are their owners')
+        const auto i0 = static_cast<std::size_t>(owned_lo());
+        const auto i1 = static_cast<std::size_t>(owned_hi());
         if (b.lid_moves()) {
             const double y0 = b.rows[0].y_line, y1 = b.rows[1].y_line;
-            for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t i = i0; i < i1; ++i)
                 if (s_.y[i] - y0 < reach || y1 - s_.y[i] < reach)
                     b.near.push_back(static_cast<std::int32_t>(i));
             b.rows[1].y_build = y1;
         } else {
-            for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t i = i0; i < i1; ++i)
                 if (std::fabs(s_.y[i]) > 0.5 * box_.ly - reach)
                     b.near.push_back(static_cast<std::int32_t>(i));
         }

@@ -217,6 +217,9 @@ DemRun::Outcome DemRun::advance_to(std::int64_t target_step, const std::function
                 return Outcome::blew_up;
             }
         }
+        // (several ranks: the wall sums the observer took from the gathered state are taken
+        // from the ranks' too, as one process's would be)
+        if (ranks_.take_wall_sums && sim.wall_sum_steps() == 0) ranks_.take_wall_sums();
         while (next_snap_ < snapshot_steps_.size() && snapshot_steps_[next_snap_] == now) {
             write_snapshot(sim.time());
             ++next_snap_;

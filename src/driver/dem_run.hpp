@@ -60,6 +60,7 @@ class DemRun {
         std::function<void(std::int64_t)> advance;
         std::function<std::vector<std::uint8_t>()> gather;
         std::function<void()> clear_max_overlap;
+        std::function<void()> take_wall_sums; // (the observer took the gathered ones)
     };
     void run_on_ranks(Ranks r) { ranks_ = std::move(r); }
 

@@ -1,13 +1,21 @@
 #include "parallel/ranks.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 
 namespace gs::parallel {
 
 namespace {
-enum Op : std::int64_t { kAdvance = 1, kGather = 2, kClearOverlap = 3, kFinish = 4 };
-}
+void serve_commands(dem::Simulation& sim);
+enum Op : std::int64_t {
+    kAdvance = 1,
+    kGather = 2,
+    kClearOverlap = 3,
+    kTakeWallSums = 4,
+    kFinish = 5
+};
+} // namespace
 
 bool launched_by_mpi() {
     for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_SIZE"})
@@ -68,12 +76,28 @@ void Commander::clear_max_overlap() {
     sim_.clear_max_overlap();
 }
 
+void Commander::take_wall_sums() {
+    command(kTakeWallSums, 0);
+    (void)sim_.take_wall_sums();
+}
+
 void Commander::finish() {
     command(kFinish, 0);
 }
 
 void serve(Session& s, dem::Simulation& sim) {
-    (void)s;
+    try {
+        serve_commands(sim);
+    } catch (const std::exception& e) {
+        // A rank that fails ends the job: rank 0 would wait for it for ever.  The last
+        // checkpoint (written atomically by rank 0) is kept.
+        std::fprintf(stderr, "granshear: rank %d: %s; ending every rank\n", s.rank(), e.what());
+        MPI_Abort(MPI_COMM_WORLD, 1);
+    }
+}
+
+namespace {
+void serve_commands(dem::Simulation& sim) {
     for (;;) {
         std::int64_t c[2] = {0, 0};
         MPI_Bcast(c, 2, MPI_INT64_T, 0, MPI_COMM_WORLD);
@@ -87,6 +111,9 @@ void serve(Session& s, dem::Simulation& sim) {
         case kClearOverlap:
             sim.clear_max_overlap();
             break;
+        case kTakeWallSums:
+            (void)sim.take_wall_sums();
+            break;
         case kFinish:
             return;
         default:
@@ -94,5 +121,7 @@ void serve(Session& s, dem::Simulation& sim) {
         }
     }
 }
+
+} // namespace
 
 } // namespace gs::parallel

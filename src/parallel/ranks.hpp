@@ -41,6 +41,7 @@ class Commander {
     void advance(std::int64_t steps);
     std::vector<std::uint8_t> gather(); // the whole state's checkpoint (on rank 0)
     void clear_max_overlap();
+    void take_wall_sums();
     void finish(); // the others leave serve()
 
   private:

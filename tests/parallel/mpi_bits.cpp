@@ -1,5 +1,6 @@
 // The domain decomposition's bits (docs/mpi.md): run under mpirun with 1-4 ranks.  For each
-// case (the periodic and the Lees-Edwards box, equal and unequal disks, 1 and 2 threads) the
+// case (the channel with and without the lid at constant pressure, the periodic and the
+// Lees-Edwards box, equal and unequal disks, 1 and 2 threads) the
 // decomposed run's whole state, gathered as the checkpoint one process writes (every disk's
 // state and history, the neighbour list with each pair's contact history, the energy
 // bookkeeping), must equal the one-process run's byte for byte; and a checkpoint written by
@@ -46,6 +47,21 @@ dem::DemParams box(dem::BoundaryKind kind, dem::SizeDistribution sizes, int thre
     return p;
 }
 
+// The paper's channel (bumpy walls moving at +-U/2), smaller; with the lid at constant
+// pressure when `lid`.
+dem::DemParams channel(bool lid, dem::SizeDistribution sizes, int threads) {
+    dem::DemParams p = box(dem::BoundaryKind::walls, sizes, threads);
+    p.system.shear_rate = 0.0;
+    p.system.n_particles = 1200;
+    p.system.channel_width = 40;
+    p.system.area_fraction = 0.3;
+    if (lid) {
+        p.wall.pressure = 0.006;
+        p.wall.normal_damping = 1.0;
+    }
+    return p;
+}
+
 int failures = 0;
 void fail(int rank, const std::string& what) {
     if (rank == 0) std::printf("FAIL %s\n", what.c_str());
@@ -76,6 +92,8 @@ int main(int argc, char** argv) {
         cases.push_back({"periodic-bidisperse" + t, box(K::periodic, S::bidisperse, threads)});
         cases.push_back({"lees-edwards" + t, box(K::lees_edwards, S::monodisperse, threads)});
         cases.push_back({"lees-edwards-uniform" + t, box(K::lees_edwards, S::uniform, threads)});
+        cases.push_back({"channel" + t, channel(false, S::monodisperse, threads)});
+        cases.push_back({"channel-lid-bidisperse" + t, channel(true, S::bidisperse, threads)});
     }
     for (const auto& c : cases) {
         // The one-process reference, at half the run (for the resume) and at its end.

@@ -84,16 +84,20 @@ void expect_same_files(const fs::path& a, const fs::path& b) {
 
 } // namespace
 
-TEST(MpirunDem, TheFilesOfTwoAndFourRanksAreThoseOfOneProcess) {
+TEST(MpirunDem, TheFilesOfTwoAndFourRanksAreThoseOfOneProcessInEveryBoundary) {
     const auto dir = test::fresh_temp_dir("mpirun_files");
-    for (const std::string config : {"usf.toml", "hcs.toml"}) {
+    // (the channel smaller than the paper's, its wall.csv and profiles included)
+    const std::string small_channel =
+        " --set system.n_particles=1000 --set system.channel_width=40";
+    for (const std::string config : {"usf.toml", "hcs.toml", "paper.toml"}) {
         const double t_end = config == "usf.toml" ? 4.0 : 2.0;
+        const std::string args =
+            box_args(config, t_end) + (config == "paper.toml" ? small_channel : "");
         const auto one = dir / (config + "-1");
-        ASSERT_EQ(shell(dem_cmd(0, box_args(config, t_end) + " --out " + one.string())).code, 0);
+        ASSERT_EQ(shell(dem_cmd(0, args + " --out " + one.string())).code, 0);
         for (int ranks : {2, 4}) {
             const auto many = dir / (config + "-" + std::to_string(ranks));
-            const auto r =
-                shell(dem_cmd(ranks, box_args(config, t_end) + " --out " + many.string()));
+            const auto r = shell(dem_cmd(ranks, args + " --out " + many.string()));
             ASSERT_EQ(r.code, 0) << r.output;
             expect_same_files(one, many);
             EXPECT_EQ(nlohmann::json::parse(read(many / "summary.json"))["ranks"], ranks);
@@ -106,7 +110,8 @@ TEST(MpirunDem, WhatDoesNotRunOnRanksYetIsRefusedNamingTheKeyAndWritesNothing) {
     const auto out = dir / "channel";
     const auto r = shell(dem_cmd(2, test::paper_config() + " --out " + out.string() + " -q"));
     EXPECT_EQ(r.code, 2) << r.output;
-    EXPECT_NE(r.output.find("system.boundary"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("run.free_flight"), std::string::npos)
+        << r.output; // (paper.toml: lazy)
     EXPECT_FALSE(fs::exists(out));
 }
 
