@@ -21,6 +21,7 @@
 #include <sstream>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -274,6 +275,20 @@ void write_plan(const runner::SweepPlan& plan, const fs::path& out) {
     core::write_json_atomic(out / "sweep.json", j);
 }
 
+// `mpirun -np R` (its path from PATH), the launcher of a point on R ranks (docs/mpi.md): on a
+// workstation it starts the ranks, inside a Slurm job it takes the job's tasks.
+Args mpi_launcher(int ranks) {
+    const char* path = std::getenv("PATH");
+    std::stringstream dirs(path ? path : "/usr/bin:/bin");
+    std::string d;
+    while (std::getline(dirs, d, ':'))
+        if (!d.empty() && ::access((fs::path(d) / "mpirun").c_str(), X_OK) == 0)
+            return {(fs::path(d) / "mpirun").string(), "-np", std::to_string(ranks)};
+    throw InputError(fmt::format("[sweep] ranks = {}: mpirun is not in PATH (OpenMPI: "
+                                 "scripts/install-deps.sh installs it)",
+                                 ranks));
+}
+
 // The stages of the points [first, last): each point, then its follow-on stages
 // ([[sweep.then]], which depend on it and run in its directory).  With `longest_first` the
 // points that take longest come first (a DEM point's disks times its steps, t_end / dt, as its
@@ -309,6 +324,7 @@ std::vector<runner::Stage> stages_of(const runner::SweepPlan& plan, const fs::pa
         s.description = fmt::format("sweep '{}', study '{}'", plan.spec.name, pt.study);
         s.config = out / "points" / (pt.stage + ".toml");
         s.args = plan.spec.args;
+        if (plan.spec.ranks > 1) s.launcher = mpi_launcher(plan.spec.ranks);
         s.info = {{"study", pt.study},           {"point", pt.name},
                   {"parameters", pt.parameters}, {"axis_keys", pt.axis_keys},
                   {"settings", pt.settings},     {"replaced", pt.replaced}};

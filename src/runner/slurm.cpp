@@ -66,7 +66,7 @@ SlurmScripts slurm_scripts(const SweepPlan& plan, const fs::path& binary, const 
         "# (same hash) are reused, so resubmitting reruns only what failed or is missing.\n"
         "#SBATCH --job-name=granshear-{name}\n"
         "#SBATCH --array={range}\n"
-        "#SBATCH --ntasks=1\n"
+        "#SBATCH --ntasks={ranks}\n"
         "#SBATCH --cpus-per-task={cpus}\n"
         "#SBATCH --output={out}/slurm/task-%a.out\n"
         "{common}"
@@ -74,7 +74,7 @@ SlurmScripts slurm_scripts(const SweepPlan& plan, const fs::path& binary, const 
         "--points-per-task {per} --jobs 1\n",
         fmt::arg("name", plan.spec.name), fmt::arg("n", plan.points.size()),
         fmt::arg("per", s.per_task), fmt::arg("out", out.string()), fmt::arg("range", range),
-        fmt::arg("cpus", cpus), fmt::arg("common", common),
+        fmt::arg("cpus", cpus), fmt::arg("common", common), fmt::arg("ranks", plan.spec.ranks),
         fmt::arg("bin", shell_quote(binary.string())),
         fmt::arg("spec", shell_quote(plan.spec.file.string())), fmt::arg("sets", sets),
         fmt::arg("outq", shell_quote(out.string())));

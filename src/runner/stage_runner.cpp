@@ -302,7 +302,8 @@ bool StageRunner::try_cached(Stage& s) {
 }
 
 Args StageRunner::build_argv(const Stage& s, const Args& alt) {
-    Args a = {self_.string(), s.command};
+    Args a = s.launcher;
+    a.insert(a.end(), {self_.string(), s.command});
     if (!s.config.empty()) a.push_back(s.config.string());
     for (const auto& x : s.args)
         a.push_back(x);
@@ -352,7 +353,8 @@ void StageRunner::start(Stage& s) {
         lf << "$ " << shell_command(argv) << "\n";
     }
     std::string err;
-    const pid_t pid = spawn_logged(argv, log, err, exec_path_.string());
+    const pid_t pid =
+        spawn_logged(argv, log, err, s.launcher.empty() ? exec_path_.string() : argv.front());
     if (pid < 0) {
         s.status = "failed";
         s.exit_code = -1;

@@ -45,6 +45,9 @@ struct Stage {
     fs::path config; // empty: no configuration file
     Args args;
     std::vector<std::pair<std::string, StageValue>> dynamic;
+    // Started through a launcher (`mpirun -np R`, docs/mpi.md) before the binary; not part of
+    // the stage's hash (a run on R ranks has the bits of one process).
+    Args launcher;
     std::vector<Args> alternatives{Args{}};
     std::vector<std::string> deps;
     json info = json::object(); // recorded in stage.json and the manifest (sweep: parameters)

@@ -479,16 +479,28 @@ SweepSpec parse_sweep_spec(std::string_view text, const fs::path& file) {
     if (!sw || !sw->is_table())
         fail("top level", "a [sweep] table (base, command, ...) is required");
     const auto& s = *sw->as_table();
-    check_keys(
-        s, "[sweep]",
-        {"name", "description", "command", "base", "args", "seeds", "seed_key", "set", "then"},
-        fail);
+    check_keys(s, "[sweep]",
+               {"name", "description", "command", "base", "args", "seeds", "seed_key", "set",
+                "then", "ranks"},
+               fail);
     spec.name = get_string(s, "name", "[sweep]", file.stem().string(), fail);
     if (!valid_name(spec.name))
         fail("[sweep]", fmt::format("name '{}': use letters, digits, '_', '-' and '.'", spec.name));
     spec.description = get_string(s, "description", "[sweep]", "", fail);
     spec.command = get_string(s, "command", "[sweep]", "dem", fail);
     if (!valid_name(spec.command)) fail("[sweep]", fmt::format("command '{}'", spec.command));
+    if (const auto* r = s.get("ranks")) {
+        const auto v = r->value_exact<std::int64_t>();
+        if (!v || *v < 1 || *v > 4096)
+            fail("[sweep]",
+                 fmt::format("'ranks' must be an integer in [1, 4096], got {}", value_text(*r)));
+        else if (spec.command != "dem")
+            fail("[sweep]", fmt::format("'ranks' = {}: only `granshear dem` runs on several "
+                                        "ranks (command = \"{}\")",
+                                        *v, spec.command));
+        else
+            spec.ranks = static_cast<int>(*v);
+    }
     const std::string base = get_string(s, "base", "[sweep]", "", fail);
     if (base.empty()) fail("[sweep]", "'base' (the base configuration file) is required");
     spec.base = fs::path(base).is_absolute() ? fs::path(base) : file.parent_path() / base;

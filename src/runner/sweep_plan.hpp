@@ -69,6 +69,9 @@ struct SweepSpec {
     std::vector<SweepThen> then;   // [[sweep.then]], in their order
     json collect = json::object(); // [collect]: passed to the analysis
     json slurm = json::object();   // [slurm]: partition, time, ...
+    // [sweep] ranks: MPI ranks of each point (`mpirun -np ranks granshear dem`, Slurm
+    // --ntasks; docs/mpi.md).  The results do not depend on it: the point's hash leaves it out.
+    int ranks = 1;
 };
 
 struct SweepPoint {

@@ -189,6 +189,8 @@ TEST(SweepPlan, BadSpecsNameWhereAndWhy) {
          {"axis 'contact.mu'", "unknown key 'bogus'"}},
         {"[[axis]]\nkey = \"run.seed\"\nvalues = [1]\n", {"axis 'run.seed'", "seeds"}},
         {"seeds = [1, 1]\n", {"seeds", "twice"}},
+        {"ranks = 0\n", {"[sweep]", "'ranks'", "got 0"}},
+        {"ranks = 2\ncommand = \"steady\"\n", {"'ranks' = 2", "steady"}},
         {"seeds = [\"a\"]\n", {"seeds", "\"a\""}},
         {"args = [\"--out\", \"x\"]\n", {"args", "--out"}},
         {"[collect]\nresults = \"t_cluster\"\n", {"[collect]", "results"}},

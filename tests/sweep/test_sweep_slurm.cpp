@@ -1,6 +1,7 @@
 // `granshear sweep --submit slurm` against a real one-node Slurm cluster (Debian's slurm-wlm and
 // munge, started and stopped here by scripts/slurm-local.sh): submit, array tasks, the collect
-// job after them; the same table as the local run and bit-identical outputs per point.
+// job after them; the same table as the local run and bit-identical outputs per point; a point
+// on two ranks (--ntasks=2) with the bits of one process.
 // Needs root and the packages (scripts/install-deps.sh); skipped, saying why, without them.
 #include "sweep_test_support.hpp"
 
@@ -98,6 +99,39 @@ void submit_and_compare(const fs::path& dir) {
     EXPECT_NE(slurp(slurm / "slurm/task-0.out").find("0 run, 2 reused"), std::string::npos)
         << slurp(slurm / "slurm/task-0.out");
     std::printf("cluster up in %.1f s; submit to collected in %.1f s\n", t_up, t_slurm);
+
+    // A point on two ranks ([sweep] ranks = 2: --ntasks=2, mpirun inside the job; docs/mpi.md):
+    // the files of the same point run locally on one.  (mpirun as root, its ranks waiting
+    // passively on the node's cores: sbatch hands the job this environment.)
+    ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+    ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+    ::setenv("OMP_WAIT_POLICY", "passive", 1);
+    const std::string sweep_engine = "\"run.free_flight\" = \"sweep\"\n"
+                                     "\"system.n_particles\" = 1000\n"
+                                     "\"system.channel_width\" = 40\n";
+    const std::string one_text = dem_spec(1.0, "[0.8]", "[1]", sweep_engine);
+    std::string two_text = one_text;
+    two_text.replace(two_text.find("[sweep]\n"), 8, "[sweep]\nranks = 2\n");
+    const auto one_rank = dir / "one_rank", two_ranks = dir / "two_ranks";
+    const auto r3 = run_cli("sweep " + write_spec(dir, "one.toml", one_text).string() + " --out " +
+                            one_rank.string() + " -q");
+    ASSERT_EQ(r3.code, 0) << r3.output;
+    const auto r4 = run_cli("sweep " + write_spec(dir, "two.toml", two_text).string() + " --out " +
+                            two_ranks.string() + " --submit slurm --wait");
+    ASSERT_EQ(r4.code, 0) << r4.output;
+    EXPECT_NE(slurp(two_ranks / "slurm/array.sbatch").find("#SBATCH --ntasks=2"),
+              std::string::npos);
+    int points = 0;
+    for (const auto& d : fs::directory_iterator(one_rank / "runs/tiny")) {
+        const auto other = two_ranks / "runs/tiny" / d.path().filename();
+        ASSERT_TRUE(fs::exists(other / "summary.json")) << slurp(two_ranks / "slurm/task-0.out");
+        EXPECT_EQ(read_json(other / "summary.json")["ranks"], 2);
+        EXPECT_EQ(read_json(d.path() / "summary.json")["ranks"], 1);
+        for (const auto& f : deterministic_outputs())
+            EXPECT_EQ(slurp(d.path() / f), slurp(other / f)) << d.path().filename() << "/" << f;
+        ++points;
+    }
+    EXPECT_EQ(points, 1);
 }
 
 TEST(SweepSlurm, ArrayTasksAndCollectGiveTheTableOfTheLocalRun) {
