@@ -67,7 +67,8 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     sim.advance(steps);
     MPI_Barrier(MPI_COMM_WORLD);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const auto c1 = sim.decomposition_counts();
     const double halo = static_cast<double>(c1.halo_doubles_sent - c0.halo_doubles_sent) / steps;
     const double msgs = static_cast<double>(world.messages() - m0) / steps;

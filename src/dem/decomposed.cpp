@@ -101,14 +101,11 @@ std::vector<T> subset(const std::vector<T>& v, const std::vector<std::int64_t>& 
 } // namespace
 
 std::string decomposition_problem(const DemParams& p) {
-    // What is decomposed so far (docs/mpi.md, "Status"): the sweep engine, every boundary.
+    // What is decomposed so far (docs/mpi.md, "Status"): the sweep engine, every boundary,
+    // gravity and the box at constant pressure.
     if (p.lazy_free_flight)
         return "run.free_flight = \"lazy\": the lazy engine does not run on several ranks yet; "
                "use run.free_flight = \"sweep\" or one rank";
-    if (p.system.has_gravity()) return "system.gravity: not on several ranks yet; run on one rank";
-    if (p.system.pressure_controlled())
-        return "system.pressure: the box at constant pressure does not run on several ranks "
-               "yet; run it on one rank";
     return {};
 }
 
@@ -540,14 +537,16 @@ void Engine::dc_select_halo(bool after_sort) {
     dc_.counts.ghosts = static_cast<std::int64_t>(total) - dc_.counts.owned;
 }
 
-void Engine::dc_fold_sums(double sums[8], double* kinetic_shear,
-                          const std::function<double(double)>& kinetic,
-                          const std::function<void(double*)>& wall, double* wall_out) {
-    // [0, 8) the pair sums, 8-9 the largest overlap of the pairs and its disk, 10 sum c_x c_y,
-    // then the walls' running values (their largest overlap from the one before the pass).
-    std::vector<double> run(11 + kDcWallSums, 0.0);
-    run[8] = run[11 + 17] = max_overlap_;
-    run[9] = run[11 + 18] = max_overlap_particle_;
+void Engine::dc_fold_sums(double sums[8], const std::function<void(double*)>& disks,
+                          const std::function<void(double*)>& wall, double* disk_out,
+                          double* wall_out) {
+    // [0, 8) the pair sums, 8-9 the largest overlap of the pairs and its disk, [10, 13) the
+    // sums over the disks, then the walls' running values (their largest overlap from the one
+    // before the pass).
+    constexpr int kWall = 13;
+    std::vector<double> run(kWall + kDcWallSums, 0.0);
+    run[8] = run[kWall + 17] = max_overlap_;
+    run[9] = run[kWall + 18] = max_overlap_particle_;
     const std::int32_t lo = dc_.lo, hi = dc_.hi;
     const int nthreads = threads_used_;
     tr_->chain(run, [&](std::vector<double>& r) {
@@ -565,17 +564,17 @@ void Engine::dc_fold_sums(double sums[8], double* kinetic_shear,
         std::copy(s8, s8 + 8, r.begin());
         r[8] = mo;
         r[9] = mp;
-        if (kinetic) r[10] = kinetic(r[10]);
-        if (wall) wall(r.data() + 11);
+        if (disks) disks(r.data() + 10);
+        if (wall) wall(r.data() + kWall);
     });
     std::copy(run.begin(), run.begin() + 8, sums);
     // One process runs the walls' pass after every pair: its largest overlap replaces the
     // pairs' only when larger (the first disk of the largest wall overlap then).
-    const bool wall_larger = wall && run[11 + 17] > run[8];
-    max_overlap_ = wall_larger ? run[11 + 17] : run[8];
-    max_overlap_particle_ = static_cast<std::int32_t>(wall_larger ? run[11 + 18] : run[9]);
-    if (kinetic_shear) *kinetic_shear = run[10];
-    if (wall_out) std::copy(run.begin() + 11, run.end(), wall_out);
+    const bool wall_larger = wall && run[kWall + 17] > run[8];
+    max_overlap_ = wall_larger ? run[kWall + 17] : run[8];
+    max_overlap_particle_ = static_cast<std::int32_t>(wall_larger ? run[kWall + 18] : run[9]);
+    if (disk_out) std::copy(run.begin() + 10, run.begin() + kWall, disk_out);
+    if (wall_out) std::copy(run.begin() + kWall, run.end(), wall_out);
 }
 
 void Engine::dc_apply_wall(WallsBoundary& b, const double* r) {
@@ -709,6 +708,10 @@ void Engine::gather_into(Engine* full) const {
     f.max_overlap_particle_ = max_overlap_particle_;
     f.gravity_work_ = gravity_work_;
     f.gravity_power_prev_ = gravity_power_prev_;
+    core::ByteWriter own; // (the engine's own state: the box at constant pressure's margins)
+    save_engine(own);
+    core::ByteReader back(own.out.data(), own.out.size());
+    f.load_engine(back);
 }
 
 } // namespace gs::dem

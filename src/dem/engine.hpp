@@ -389,12 +389,12 @@ class Engine {
     void dc_migrate();
     void dc_select_halo(bool after_sort);
     // The force pass's order-sensitive sums folded across the ranks in global order:
-    // the pair sums, the largest overlap and (Lees-Edwards) sum c_x c_y.
+    // the pair sums, the largest overlap, the sums over the disks.
     // The walls: their pass over this rank's disks near a row, from the running values
     // (wall(r): kDcWallSums doubles, dc_wall_pass), the totals into wall_out.
-    void dc_fold_sums(double sums[8], double* kinetic_shear,
-                      const std::function<double(double)>& kinetic,
-                      const std::function<void(double*)>& wall, double* wall_out);
+    // disks(r): the sums over the owned disks (3 running values, into disk_out).
+    void dc_fold_sums(double sums[8], const std::function<void(double*)>& disks,
+                      const std::function<void(double*)>& wall, double* disk_out, double* wall_out);
     // The running values of the walls' pass: the contact sums (5), each row's power (2), the
     // rows' forces (4), the pass sums of each row (6), the largest overlap and its disk (2).
     static constexpr int kDcWallSums = 19;

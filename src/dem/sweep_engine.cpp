@@ -73,19 +73,31 @@ class SweepEngine final : public Engine {
         // (their separation (dx, dy) becomes (dx, s dy), across the boundary too: the images
         // scale with the box), exactly; the tangential springs keep their stretch.
         const double d = p_.system.diameter;
+        // (decomposed: the owned disks' rows, folded across the ranks in global order)
+        auto fold_du = [&](std::int32_t i0, std::int32_t i1, double du) {
+            for (std::int32_t i = i0; i < i1; ++i)
+                for (std::int32_t q = nl_.start[i]; q < nl_.start[i + 1]; ++q) {
+                    if (!nl_.touching[q]) continue;
+                    const std::int32_t k = nl_.j[q];
+                    double dx = s_.x[i] - s_.x[k], dy = s_.y[i] - s_.y[k];
+                    b.min_image(dx, dy);
+                    const double c = poly_ ? std::sqrt(contact_distance2(i, k)) : d;
+                    const double before = std::max(0.0, c - std::sqrt(dx * dx + dy * dy));
+                    const double after = std::max(0.0, c - std::sqrt(dx * dx + s * s * dy * dy));
+                    du += normal_spring_energy(p_.contact, after) -
+                          normal_spring_energy(p_.contact, before);
+                }
+            return du;
+        };
         double du = 0;
-        for (std::int32_t i = 0; i < static_cast<std::int32_t>(s_.size()); ++i)
-            for (std::int32_t q = nl_.start[i]; q < nl_.start[i + 1]; ++q) {
-                if (!nl_.touching[q]) continue;
-                const std::int32_t k = nl_.j[q];
-                double dx = s_.x[i] - s_.x[k], dy = s_.y[i] - s_.y[k];
-                b.min_image(dx, dy);
-                const double c = poly_ ? std::sqrt(contact_distance2(i, k)) : d;
-                const double before = std::max(0.0, c - std::sqrt(dx * dx + dy * dy));
-                const double after = std::max(0.0, c - std::sqrt(dx * dx + s * s * dy * dy));
-                du += normal_spring_energy(p_.contact, after) -
-                      normal_spring_energy(p_.contact, before);
-            }
+        if (tr_) {
+            std::vector<double> run(1, 0.0);
+            tr_->chain(
+                run, [&](std::vector<double>& r) { r[0] = fold_du(owned_lo(), owned_hi(), r[0]); });
+            du = run[0];
+        } else {
+            du = fold_du(0, static_cast<std::int32_t>(s_.size()), 0.0);
+        }
         en_.barostat_work += du;
         // (the images' shift since the rebuild: the offset advances at shear_rate L_y now)
         offset_drift_ += std::fabs(b.shear_rate * (s * box_.ly - ly_build_) * p_.dt);
@@ -124,27 +136,45 @@ class SweepEngine final : public Engine {
         pair_forces(b);
         if (tr_) { // (decomposed: the sums folded across the ranks in global order)
             double sums[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-            double kinetic_shear = 0;
-            if constexpr (B::sheared) {
+            // The sums over the disks, as below: Lees-Edwards sum c_x c_y [0] and at constant
+            // pressure sum m_i v_y^2 [1]; with gravity sum (m_i / m) v_i [1, 2].
+            const std::int32_t lo = owned_lo(), hi = owned_hi();
+            auto disks = [&](double* r) {
+                if constexpr (B::sheared) {
+                    r[0] = kinetic_shear_sum(b, arrays(), hi, nullptr, lo, r[0]);
+                    if (barostat_) {
+                        double k = r[1];
+                        for (std::int32_t i = lo; i < hi; ++i)
+                            k += (poly_ ? mass_w_[i] : 1.0) * s_.vy[i] * s_.vy[i];
+                        r[1] = k;
+                    }
+                }
+                if (gravity_) {
+                    double m0 = r[1], m1 = r[2];
+                    for (std::int32_t i = lo; i < hi; ++i) {
+                        const double w = poly_ ? mass_w_[i] : 1.0;
+                        m0 += w * s_.vx[i];
+                        m1 += w * s_.vy[i];
+                    }
+                    r[1] = m0;
+                    r[2] = m1;
+                }
+            };
+            double disk[3] = {0, 0, 0};
+            double wall[kDcWallSums];
+            if constexpr (B::kind == BoundaryKind::walls) {
                 dc_fold_sums(
-                    sums, &kinetic_shear,
-                    [&](double start) {
-                        return kinetic_shear_sum(b, arrays(), owned_hi(), nullptr, owned_lo(),
-                                                 start);
-                    },
-                    {}, nullptr);
-                add_pair_sums(sums);
-            } else if constexpr (B::kind == BoundaryKind::walls) {
-                double wall[kDcWallSums];
-                dc_fold_sums(
-                    sums, nullptr, {}, [&](double* r) { dc_wall_pass(b, arrays(), r); }, wall);
+                    sums, disks, [&](double* r) { dc_wall_pass(b, arrays(), r); }, disk, wall);
                 add_pair_sums(sums);
                 dc_apply_wall(b, wall);
             } else {
-                dc_fold_sums(sums, nullptr, {}, {}, nullptr);
+                dc_fold_sums(sums, disks, {}, disk, nullptr);
                 add_pair_sums(sums);
             }
-            end_force_pass(b, kinetic_shear);
+            if constexpr (B::sheared)
+                if (barostat_) kinetic_yy_ = p_.system.mass * disk[1];
+            const double momentum[2] = {disk[1], disk[2]};
+            end_force_pass(b, disk[0], gravity_ ? momentum : nullptr);
             return;
         }
         boundary_forces(b, arrays(), [](std::int32_t) { return true; });

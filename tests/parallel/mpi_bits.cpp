@@ -1,6 +1,7 @@
 // The domain decomposition's bits (docs/mpi.md): run under mpirun with 1-4 ranks.  For each
-// case (the channel with and without the lid at constant pressure, the periodic and the
-// Lees-Edwards box, equal and unequal disks, 1 and 2 threads) the
+// case (the channel with and without the lid at constant pressure, with gravity; the periodic
+// box; the Lees-Edwards box, at constant pressure too; equal and unequal disks; 1 and 2
+// threads) the
 // decomposed run's whole state, gathered as the checkpoint one process writes (every disk's
 // state and history, the neighbour list with each pair's contact history, the energy
 // bookkeeping), must equal the one-process run's byte for byte; and a checkpoint written by
@@ -94,6 +95,13 @@ int main(int argc, char** argv) {
         cases.push_back({"lees-edwards-uniform" + t, box(K::lees_edwards, S::uniform, threads)});
         cases.push_back({"channel" + t, channel(false, S::monodisperse, threads)});
         cases.push_back({"channel-lid-bidisperse" + t, channel(true, S::bidisperse, threads)});
+        auto falling = channel(false, S::monodisperse, threads);
+        falling.system.gravity[1] = -0.05;
+        cases.push_back({"channel-gravity" + t, falling});
+        auto held = box(K::lees_edwards, S::uniform, threads);
+        held.system.pressure = 1.0;
+        held.system.pressure_rate = 0.1;
+        cases.push_back({"lees-edwards-pressure" + t, held});
     }
     for (const auto& c : cases) {
         // The one-process reference, at half the run (for the resume) and at its end.
