@@ -188,73 +188,79 @@ int run_dem(const DemOptions& o) {
     return 0;
 }
 
-Registrar
-    reg("dem",
-        "Run the DEM: the paper's sheared channel (Section II), or a periodic / Lees-Edwards "
-        "box",
-        [](CLI::App& sub) -> Runner {
-            auto o = std::make_shared<DemOptions>();
-            sub.add_option("config", o->config, "TOML configuration (default configs/paper.toml)");
-            sub.add_option("--out,-o", o->out, "output directory (default out/dem)");
-            sub.add_option("--set", o->sets,
-                           "override a configuration key, e.g. --set contact.mu=0 "
-                           "(repeatable)");
-            sub.add_flag("--force", o->force,
-                         "overwrite an output directory written by another configuration");
-            sub.add_option("--interrupt-at", o->interrupt_at,
-                           "testing aid: act as if SIGINT arrived at this simulation time "
-                           "(checkpoint, exit 130)");
-            sub.add_option("--resume", o->resume,
-                           "continue the interrupted run in DIR from DIR/checkpoint.bin (written "
-                           "every run.checkpoint_interval = 20 and on SIGINT/SIGTERM)");
-            sub.add_flag("--quiet,-q", o->quiet, "no progress line");
-            sub.footer(
-                "Boundary (system.boundary, docs/dem.md \"Boundaries\"): \"walls\" (default: the "
-                "paper's channel of width system.channel_width between bumpy walls moving at "
-                "+-wall.speed), \"periodic\" (a periodic box: the homogeneous cooling state; "
-                "configs/hcs.toml) or \"lees_edwards\" (uniform shear flow at system.shear_rate; "
-                "configs/usf.toml).  A box's size follows from system.n_particles, "
-                "system.area_fraction and system.aspect_ratio (L_x / L_y, default 1); the "
-                "wall keys are refused there.  wall.pressure = P (> 0, with "
-                "run.free_flight = \"sweep\") makes the top row a lid at constant pressure "
-                "(wall.normal_mass, wall.normal_damping; docs/pressure-wall.md); in a "
-                "Lees-Edwards box system.pressure = P (> 0, sweep engine) makes the height "
-                "follow P_yy (system.pressure_rate; docs/rheology.md).  "
-                "system.size_distribution (bidisperse, uniform) and system.gravity = [gx, gy]: "
-                "docs/polydisperse.md, docs/gravity.md.\n"
-                "Outputs in DIR: energy.csv (t, kinetic energies (about the shear profile in a "
-                "Lees-Edwards box), also in m U^2/2, stored spring energy, wall work or the work "
-                "of the sliding boundary, dissipation, balance residual), wall.csv (channel: "
-                "forces of the gas on each wall and wall power, averaged over each output "
-                "interval) or box.csv (boxes: theta = <|c|^2>, T = theta/2, T_rot = I<w^2>, the "
-                "whole-box stress tensor in P*, its kinetic and contact parts, collisions per "
-                "disk, the work of the sliding boundary), snapshots/t=<time>.csv "
-                "(id,x,y,vx,vy,omega, every disk in the box; load with numpy.loadtxt(f, "
-                "delimiter=',', skiprows=1); at output.snapshot_times and every "
-                "output.snapshot_interval; output.snapshot_format = \"csv\", \"vtu\" (ParaView: "
-                "snapshots/t=<time>.vtu and snapshots/snapshots.pvd, with the wall disks) or "
-                "\"xyz\" (extended XYZ for OVITO, with the box), or a list; `granshear movie DIR` "
-                "makes a movie of them), summary.json (boxes: block averages over "
-                "[fields.steady_start, t_end] beside the kinetic theory's uniform shear state "
-                "or Haff time, with both forms of the dissipation).\n"
-                "Coarse-grained fields (section [fields], docs/fields.md; sampled every "
-                "fields.sample_interval = 0.1): profiles/t=<time>.csv (y from the channel centre, "
-                "nu, u_x, u_y in U/2, theta, P_xx, P_xy, P_yy in P* = (pi/4) P_sim, counts) "
-                "averaged over fields.window = 2 around fields.times = [20, 60, 380], "
-                "fields/t=<time>.csv (2D sigma x sigma cells), steady_profile.csv (the window "
-                "[fields.steady_start = t_end/2, t_end], block-averaging errors), stress.csv "
-                "(channel: wall and bulk tau, p in P*), contacts.csv (contact and multi-body "
-                "fractions, coordination).\n"
-                "Engine (docs/dem.md): run.free_flight = \"lazy\" (default: disks in free flight "
-                "are advanced analytically, only those near a contact are integrated) or "
-                "\"sweep\" (every disk every step, the reference path); run.threads (0 = all "
-                "cores) is used from run.parallel_min_particles disks on (default 2e4 for "
-                "both engines); summary.json records threads_used and integrated_fraction. The "
-                "lazy engine re-anchors the fastest disks instead of rebuilding the neighbour "
-                "list, up to neighbor.reanchor_fraction (default 1/64) of them per interval (0: "
-                "a rebuild whenever a disk has moved skin/2).");
-            return [o] { return run_dem(*o); };
-        });
+Registrar reg(
+    "dem",
+    "Run the DEM: the paper's sheared channel (Section II), or a periodic / Lees-Edwards "
+    "box",
+    [](CLI::App& sub) -> Runner {
+        auto o = std::make_shared<DemOptions>();
+        sub.add_option("config", o->config, "TOML configuration (default configs/paper.toml)");
+        sub.add_option("--out,-o", o->out, "output directory (default out/dem)");
+        sub.add_option("--set", o->sets,
+                       "override a configuration key, e.g. --set contact.mu=0 "
+                       "(repeatable)");
+        sub.add_flag("--force", o->force,
+                     "overwrite an output directory written by another configuration");
+        sub.add_option("--interrupt-at", o->interrupt_at,
+                       "testing aid: act as if SIGINT arrived at this simulation time "
+                       "(checkpoint, exit 130)");
+        sub.add_option("--resume", o->resume,
+                       "continue the interrupted run in DIR from DIR/checkpoint.bin (written "
+                       "every run.checkpoint_interval = 20 and on SIGINT/SIGTERM)");
+        sub.add_flag("--quiet,-q", o->quiet, "no progress line");
+        sub.footer(
+            "Boundary (system.boundary, docs/dem.md \"Boundaries\"): \"walls\" (default: the "
+            "paper's channel of width system.channel_width between bumpy walls moving at "
+            "+-wall.speed), \"periodic\" (a periodic box: the homogeneous cooling state; "
+            "configs/hcs.toml) or \"lees_edwards\" (uniform shear flow at system.shear_rate; "
+            "configs/usf.toml).  A box's size follows from system.n_particles, "
+            "system.area_fraction and system.aspect_ratio (L_x / L_y, default 1); the "
+            "wall keys are refused there.  wall.pressure = P (> 0, with "
+            "run.free_flight = \"sweep\") makes the top row a lid at constant pressure "
+            "(wall.normal_mass, wall.normal_damping; docs/pressure-wall.md); in a "
+            "Lees-Edwards box system.pressure = P (> 0, sweep engine) makes the height "
+            "follow P_yy (system.pressure_rate; docs/rheology.md).  "
+            "system.size_distribution (bidisperse, uniform) and system.gravity = [gx, gy]: "
+            "docs/polydisperse.md, docs/gravity.md.\n"
+            "Several MPI ranks (docs/mpi.md): `mpirun -np R granshear dem CONFIG` (in a Slurm job "
+            "too: [sweep] ranks) "
+            "decomposes the system into slabs across y, one per rank, on the sweep engine "
+            "(run.free_flight = \"sweep\"; the lazy engine is refused on several ranks): "
+            "every file is the one-process run's, byte for byte, and the checkpoint resumes "
+            "on any number of ranks.\n"
+            "Outputs in DIR: energy.csv (t, kinetic energies (about the shear profile in a "
+            "Lees-Edwards box), also in m U^2/2, stored spring energy, wall work or the work "
+            "of the sliding boundary, dissipation, balance residual), wall.csv (channel: "
+            "forces of the gas on each wall and wall power, averaged over each output "
+            "interval) or box.csv (boxes: theta = <|c|^2>, T = theta/2, T_rot = I<w^2>, the "
+            "whole-box stress tensor in P*, its kinetic and contact parts, collisions per "
+            "disk, the work of the sliding boundary), snapshots/t=<time>.csv "
+            "(id,x,y,vx,vy,omega, every disk in the box; load with numpy.loadtxt(f, "
+            "delimiter=',', skiprows=1); at output.snapshot_times and every "
+            "output.snapshot_interval; output.snapshot_format = \"csv\", \"vtu\" (ParaView: "
+            "snapshots/t=<time>.vtu and snapshots/snapshots.pvd, with the wall disks) or "
+            "\"xyz\" (extended XYZ for OVITO, with the box), or a list; `granshear movie DIR` "
+            "makes a movie of them), summary.json (boxes: block averages over "
+            "[fields.steady_start, t_end] beside the kinetic theory's uniform shear state "
+            "or Haff time, with both forms of the dissipation).\n"
+            "Coarse-grained fields (section [fields], docs/fields.md; sampled every "
+            "fields.sample_interval = 0.1): profiles/t=<time>.csv (y from the channel centre, "
+            "nu, u_x, u_y in U/2, theta, P_xx, P_xy, P_yy in P* = (pi/4) P_sim, counts) "
+            "averaged over fields.window = 2 around fields.times = [20, 60, 380], "
+            "fields/t=<time>.csv (2D sigma x sigma cells), steady_profile.csv (the window "
+            "[fields.steady_start = t_end/2, t_end], block-averaging errors), stress.csv "
+            "(channel: wall and bulk tau, p in P*), contacts.csv (contact and multi-body "
+            "fractions, coordination).\n"
+            "Engine (docs/dem.md): run.free_flight = \"lazy\" (default: disks in free flight "
+            "are advanced analytically, only those near a contact are integrated) or "
+            "\"sweep\" (every disk every step, the reference path); run.threads (0 = all "
+            "cores) is used from run.parallel_min_particles disks on (default 2e4 for "
+            "both engines); summary.json records threads_used and integrated_fraction. The "
+            "lazy engine re-anchors the fastest disks instead of rebuilding the neighbour "
+            "list, up to neighbor.reanchor_fraction (default 1/64) of them per interval (0: "
+            "a rebuild whenever a disk has moved skin/2).");
+        return [o] { return run_dem(*o); };
+    });
 
 } // namespace
 } // namespace gs::cli

@@ -135,3 +135,33 @@ TEST(MpirunDem, SigtermEndsEveryRankWithACheckpointThatResumesOnAnotherRankCount
     ASSERT_EQ(r.code, 0) << r.output;
     expect_same_files(one, cut);
 }
+
+TEST(MpirunDem, ARankThatDiesEndsEveryRankAndTheLastCheckpointResumes) {
+    const auto dir = test::fresh_temp_dir("mpirun_dead_rank");
+    const auto one = dir / "one", cut = dir / "cut";
+    const std::string args = box_args("usf.toml", 60.0) + " --set run.checkpoint_interval=2";
+    ASSERT_EQ(shell(dem_cmd(0, args + " --out " + one.string())).code, 0);
+    const auto log = dir / "log";
+    std::thread runner([&] {
+        const auto r = shell(dem_cmd(3, args + " --out " + cut.string()) + " > " + log.string());
+        std::ofstream(dir / "code") << r.code;
+    });
+    // Once a checkpoint exists, one rank (not rank 0: the last started) is killed outright.
+    for (int i = 0; i < 600 && !fs::exists(cut / "checkpoint.bin"); ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    ASSERT_TRUE(fs::exists(cut / "checkpoint.bin"));
+    const auto t0 = std::chrono::steady_clock::now();
+    shell("kill -KILL $(pgrep -f 'granshear dem .*--out " + cut.string() +
+          "$' | sort -n | tail -1)");
+    runner.join(); // (the other ranks end: no rank is left waiting for the dead one)
+    const double waited =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_LT(waited, 60.0);
+    EXPECT_NE(read(dir / "code"), "0") << read(log);
+    EXPECT_EQ(shell("pgrep -f 'granshear dem .*--out " + cut.string() + "$'").output, "");
+    // The last checkpoint, written whole by rank 0 before, resumes (on one process here) to
+    // the files of the uninterrupted run.
+    const auto r = shell(dem_cmd(0, "--resume " + cut.string() + " -q"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    expect_same_files(one, cut);
+}
