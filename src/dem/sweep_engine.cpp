@@ -120,13 +120,15 @@ class SweepEngine final : public Engine {
     bool integrate(B& b);
     template <class B>
     void pair_forces(const B& b) {
-        if (poly_)
-            pair_forces_sized<B, true>(b);
+        if (tr_)
+            poly_ ? pair_forces_sized<B, true, true>(b) : pair_forces_sized<B, false, true>(b);
         else
-            pair_forces_sized<B, false>(b);
+            poly_ ? pair_forces_sized<B, true, false>(b) : pair_forces_sized<B, false, false>(b);
     }
     // Poly: unequal disks (docs/polydisperse.md); else the monodisperse loop as it was.
-    template <class B, bool Poly>
+    // Decomposed: the rows of the ghosts skipped but for their owned partners (one process:
+    // the loop as it was).
+    template <class B, bool Poly, bool Decomposed>
     void pair_forces_sized(const B& b);
     template <class B>
     void rebuild(B& b);
@@ -301,7 +303,7 @@ bool SweepEngine::integrate(B& b) {
     return exceeded;
 }
 
-template <class B, bool Poly>
+template <class B, bool Poly, bool Decomposed>
 void SweepEngine::pair_forces_sized(const B& b) {
     const double d = p_.system.diameter, d2 = d * d;
     const auto n = static_cast<std::int32_t>(s_.size());
@@ -328,12 +330,16 @@ void SweepEngine::pair_forces_sized(const B& b) {
         rec.clear();
 #pragma omp for schedule(static)
         for (std::int32_t i = 0; i < n; ++i) {
-            if (i >= hi) continue;
-            const bool ghost_row = i < lo;
+            bool ghost_row = false;
+            if constexpr (Decomposed) {
+                if (i >= hi) continue;
+                ghost_row = i < lo;
+            }
             const double xi = x[i], yi = y[i];
             for (std::int32_t q = start[i]; q < start[i + 1]; ++q) {
                 const std::int32_t k = nj[q];
-                if (ghost_row && (k < lo || k >= hi)) continue;
+                if constexpr (Decomposed)
+                    if (ghost_row && (k < lo || k >= hi)) continue;
                 // Minimum image by branch (the same value as adding the stored image shift,
                 // without reading it: the distance loop is memory-bound).
                 double dx = xi - x[k];

@@ -118,16 +118,19 @@ TEST(MpirunDem, WhatDoesNotRunOnRanksYetIsRefusedNamingTheKeyAndWritesNothing) {
 TEST(MpirunDem, SigtermEndsEveryRankWithACheckpointThatResumesOnAnotherRankCount) {
     const auto dir = test::fresh_temp_dir("mpirun_sigterm");
     const auto one = dir / "one", cut = dir / "cut";
-    const std::string args = box_args("usf.toml", 60.0);
+    const std::string args = box_args("usf.toml", 60.0) + " --set run.checkpoint_interval=2";
     ASSERT_EQ(shell(dem_cmd(0, args + " --out " + one.string())).code, 0);
-    // Three ranks, stopped by SIGTERM to mpirun (which hands it to the ranks) after a while.
-    const auto pid_file = dir / "pid";
+    // Three ranks, stopped by SIGTERM once the run is under way (its first checkpoint written:
+    // the ranks' handlers are in place).
+    // SIGTERM to every rank, as Slurm's scancel does.  (Given to mpirun, it reaches the ranks
+    // too, but mpirun kills them 1 s later, odls_base_sigkill_timeout: on a loaded machine
+    // that may come before the interrupt's checkpoint, and the periodic one is what is kept.)
     const std::string start = "( " + dem_cmd(3, args + " --out " + cut.string()) + " > " +
-                              (dir / "log").string() + " 2>&1 & echo $! > " + pid_file.string() +
-                              "; wait )";
+                              (dir / "log").string() + " 2>&1 & wait )";
     std::thread runner([&] { shell(start); });
-    std::this_thread::sleep_for(std::chrono::seconds(3));
-    shell("kill -TERM $(cat " + pid_file.string() + ")");
+    for (int i = 0; i < 1200 && !fs::exists(cut / "checkpoint.bin"); ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    shell("pkill -TERM -f '^[^ ]*granshear dem .*--out " + cut.string() + "$'");
     runner.join();
     EXPECT_NE(read(dir / "log").find("interrupted at t ="), std::string::npos) << read(dir / "log");
     ASSERT_TRUE(fs::exists(cut / "checkpoint.bin")) << read(dir / "log");
