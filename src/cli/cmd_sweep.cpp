@@ -6,6 +6,7 @@
 #include "cli/common.hpp"
 #include "cli/registry.hpp"
 #include "core/io.hpp"
+#include "runner/process.hpp"
 #include "runner/slurm.hpp"
 #include "runner/stage_runner.hpp"
 #include "runner/sweep_plan.hpp"
@@ -21,7 +22,6 @@
 #include <sstream>
 
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -278,12 +278,8 @@ void write_plan(const runner::SweepPlan& plan, const fs::path& out) {
 // `mpirun -np R` (its path from PATH), the launcher of a point on R ranks (docs/mpi.md): on a
 // workstation it starts the ranks, inside a Slurm job it takes the job's tasks.
 Args mpi_launcher(int ranks) {
-    const char* path = std::getenv("PATH");
-    std::stringstream dirs(path ? path : "/usr/bin:/bin");
-    std::string d;
-    while (std::getline(dirs, d, ':'))
-        if (!d.empty() && ::access((fs::path(d) / "mpirun").c_str(), X_OK) == 0)
-            return {(fs::path(d) / "mpirun").string(), "-np", std::to_string(ranks)};
+    const auto mpirun = runner::find_in_path("mpirun");
+    if (!mpirun.empty()) return {mpirun, "-np", std::to_string(ranks)};
     throw InputError(fmt::format("[sweep] ranks = {}: mpirun is not in PATH (OpenMPI: "
                                  "scripts/install-deps.sh installs it)",
                                  ranks));

@@ -287,6 +287,7 @@ void Engine::dc_migrate() {
         return rank_of_row[static_cast<std::size_t>(key[static_cast<std::size_t>(i)] / ncx)];
     };
     std::vector<std::vector<std::uint8_t>> send(static_cast<std::size_t>(ranks)), recv;
+    const auto arrays_now = state_arrays(s_);
     for (std::int32_t i = dc_.lo; i < dc_.hi; ++i) {
         const auto u = static_cast<std::size_t>(i);
         MigratingDisk rec{};
@@ -294,9 +295,8 @@ void Engine::dc_migrate() {
         rec.id = id_[u];
         rec.forced = last_forced_step_[u];
         rec.key = key[u];
-        const auto arrays = state_arrays(s_);
         for (int c = 0; c < 13; ++c)
-            rec.v[c] = (*arrays[static_cast<std::size_t>(c)])[u];
+            rec.v[c] = (*arrays_now[static_cast<std::size_t>(c)])[u];
         put(send[static_cast<std::size_t>(dest(i))], rec);
     }
     tr_->exchange(send, recv);
@@ -510,9 +510,8 @@ void Engine::dc_select_halo(bool after_sort) {
                 pairs.push_back({a, b, nl_.stretch[q], nl_.ct_prev[q], nl_.fn[q], nl_.ft[q]});
             }
     }
-    std::sort(pairs.begin(), pairs.end(), [](const CarriedPair& u, const CarriedPair& v) {
-        return u.a != v.a ? u.a < v.a : u.b < v.b;
-    });
+    // (in (a, b) order: sorted above after a sort; else the old rows' order, which the new
+    // slots keep, both being ascending in g)
     nl_.assign_carried(pairs, total);
     const std::int32_t shift = new_lo - dc_.lo; // (an owned disk's new local slot)
     if (auto* w = std::get_if<WallsBoundary>(&boundary_)) {
@@ -586,21 +585,16 @@ void Engine::dc_apply_wall(WallsBoundary& b, const double* r) {
     spring_tangential_ += r[4];
     wall_power_now_[0] = r[5];
     wall_power_now_[1] = r[6];
-    for (int s = 0; s < 2; ++s) {
-        b.rows[s].force_x = r[7 + 2 * s];
-        b.rows[s].force_y = r[8 + 2 * s];
-        b.pass_damping_normal[s] = r[11 + s];
-        b.pass_damping_tangential[s] = r[13 + s];
-        b.pass_tangential_work[s] = r[15 + s];
-    }
+    set_wall_running(b, r);
 }
 
 void Engine::gather_into(Engine* full) const {
     std::vector<std::uint8_t> mine;
     put(mine, static_cast<std::int64_t>(dc_.hi - dc_.lo));
+    const auto own_arrays = state_arrays(s_);
     for (std::int32_t i = dc_.lo; i < dc_.hi; ++i) {
         const auto u = static_cast<std::size_t>(i);
-        for (const auto* v : state_arrays(s_))
+        for (const auto* v : own_arrays)
             put(mine, (*v)[u]);
         put(mine, x_build_[u]);
         put(mine, y_build_[u]);

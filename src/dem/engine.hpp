@@ -401,6 +401,16 @@ class Engine {
     template <class Access>
     void dc_wall_pass(WallsBoundary& b, const Access& v, double* r);
     void dc_apply_wall(WallsBoundary& b, const double* r);
+    // The rows' forces and pass sums from the running values r.
+    static void set_wall_running(WallsBoundary& b, const double* r) {
+        for (int s = 0; s < 2; ++s) {
+            b.rows[s].force_x = r[7 + 2 * s];
+            b.rows[s].force_y = r[8 + 2 * s];
+            b.pass_damping_normal[s] = r[11 + s];
+            b.pass_damping_tangential[s] = r[13 + s];
+            b.pass_tangential_work[s] = r[15 + s];
+        }
+    }
 };
 
 // ---- templates shared by the engines ----
@@ -565,13 +575,7 @@ template <class Access>
 void Engine::dc_wall_pass(WallsBoundary& b, const Access& v, double* r) {
     ContactSums cs{r[0], r[1], r[2], r[3], r[4]};
     double wp[2] = {r[5], r[6]};
-    for (int s = 0; s < 2; ++s) {
-        b.rows[s].force_x = r[7 + 2 * s];
-        b.rows[s].force_y = r[8 + 2 * s];
-        b.pass_damping_normal[s] = r[11 + s];
-        b.pass_damping_tangential[s] = r[13 + s];
-        b.pass_tangential_work[s] = r[15 + s];
-    }
+    set_wall_running(b, r);
     double mo = r[17];
     std::int32_t mp = -1;
     const PolySizes sizes{poly_ ? diam_.data() : nullptr, mass_w_.data(), inv_mass_.data(),

@@ -143,23 +143,24 @@ ProcessResult run_captured(const Args& argv, const std::vector<std::string>& env
     // A name looked up in PATH (sbatch): resolve it here so that run_all_captured can spawn it.
     Args a = argv;
     if (a.at(0).find('/') == std::string::npos) {
-        const char* path = std::getenv("PATH");
-        std::stringstream ss(path ? path : "/usr/bin:/bin");
-        std::string d;
-        bool found = false;
-        while (std::getline(ss, d, ':'))
-            if (!d.empty() && ::access((fs::path(d) / a[0]).c_str(), X_OK) == 0) {
-                a[0] = (fs::path(d) / a[0]).string();
-                found = true;
-                break;
-            }
-        if (!found) {
+        a[0] = find_in_path(a[0]);
+        if (a[0].empty()) {
             ProcessResult r;
             r.error = "not found in PATH";
             return r;
         }
     }
     return run_captured(a, env, false, max_output);
+}
+
+std::string find_in_path(const std::string& name) {
+    const char* path = std::getenv("PATH");
+    std::stringstream ss(path ? path : "/usr/bin:/bin");
+    std::string d;
+    while (std::getline(ss, d, ':'))
+        if (!d.empty() && ::access((fs::path(d) / name).c_str(), X_OK) == 0)
+            return (fs::path(d) / name).string();
+    return {};
 }
 
 std::string shell_quote(const std::string& s) {

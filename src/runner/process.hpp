@@ -38,6 +38,8 @@ int exit_code_of(int wait_status);
 
 // "granshear dem 'a b'": a command line for logs, quoted for a POSIX shell where needed.
 std::string shell_quote(const std::string& s);
+// The executable `name` (no '/') in PATH, or "" when none is there.
+std::string find_in_path(const std::string& name);
 std::string shell_command(const Args& argv);
 
 } // namespace gs::runner
